@@ -220,11 +220,6 @@ def replay(h: Host, v: dict[str, Any]) -> None:
 
 @pytest.mark.parametrize("vector", _params())
 def test_vector(clean: Host, vector: dict[str, Any]) -> None:
-    if clean.transport.name == "socketcan" and vector["name"] == "drive/disable-operation":
-        # Known defect (closing note of the first session): in the slow VM the shoulder, left
-        # unpowered by the previous test, faults (following error or FK residual) when this
-        # vector enables it. It passes on udp_multicast; the fix belongs with the control issue.
-        pytest.skip("known defect: re-enabling after an unpowered spell faults in the VM")
     saved = _snapshot(clean, _downloads(vector))
     try:
         replay(clean, vector)

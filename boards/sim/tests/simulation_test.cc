@@ -254,6 +254,34 @@ TEST_P(ClosedLoopTest, TheEStopFaultsTheModuleAndRemovesDrivePower) {
   }
 }
 
+TEST_P(ClosedLoopTest, ReEnablingAfterAnUnpoweredSpellTakesUpTheSlack) {
+  MemoryStorage storage;
+  Bench b(GetParam(), &storage);
+  b.sim().Start();
+  b.Nmt(0x01);
+  Enable(&b);
+  b.Run(0.5);
+  // Disable operation: the drives lose power and the drums run free, the
+  // cables' stretch unwinding them until every cable hangs slack.
+  EXPECT_EQ(b.Download(kControlword, 0, 0x07, 2), 0x60);
+  b.Run(20.0);
+  const ModulePlant& plant = b.sim().plant();
+  double slack = 0.0;
+  for (int i = 0; i < plant.cables(); ++i) {
+    slack = std::max(slack, plant.free_length_mm(i) - plant.length_mm(i));
+  }
+  EXPECT_GT(slack, 1.0) << "the spell left the cables slack";
+  EXPECT_EQ(b.Download(kControlword, 0, 0x0F, 2), 0x60);
+  b.Run(2.0);
+  // Taken up (firmware/app take_up.h), then holding the pose it found:
+  // target reached (bit 10), no fault, every cable taut.
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x46F, 0x427u) << "operation enabled";
+  EXPECT_EQ(b.Upload(0x603F, 0), 0u) << "no fault";
+  for (int i = 0; i < plant.cables(); ++i) {
+    EXPECT_GT(plant.tension(i), 5.0 * 0.9) << "cable " << i;
+  }
+}
+
 std::string ModuleName(const ::testing::TestParamInfo<int>& info) {
   static const char* const kNames[] = {"Shoulder", "Elbow", "Wrist"};
   return kNames[info.param];

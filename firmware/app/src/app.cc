@@ -108,11 +108,11 @@ canopen::SdoAbort App::OnSdoWrite(const canopen::OdEntry& entry,
   // invalid_value): capture control is armed (1) or cleared (0) by the host,
   // 2 is the node's; the joint type is 0, 1 or 3, never 2.
   if (entry.index == od::kCaptureControlIndex && size >= 1 && data[0] > 1) {
-    return canopen::SdoAbort::kValueRange;
+    return canopen::SdoAbort::kInvalidValue;
   }
   if (entry.index == od::kModuleIndex && entry.subindex == 1 && size >= 1 &&
       data[0] == 2) {
-    return canopen::SdoAbort::kValueRange;
+    return canopen::SdoAbort::kInvalidValue;
   }
   return canopen::SdoAbort::kNone;
 }
@@ -259,6 +259,9 @@ void App::ControlStep(uint64_t now_us, uint32_t period_us) {
     in.drives_on = drive_.DrivesEnabled();
     in.operation_enabled = drive_.state() == DriveState::kOperationEnabled;
     in.position_control = controller_.position_control();
+    // An enable not yet engaged (Actuate) takes up first too.
+    in.taking_up = controller_.taking_up() ||
+                   (in.drives_on && drive_.enable_count() != engaged_count_);
     in.tension = &m.tension;
     in.following = &controller_.following();
     in.pose_known = m.fk_ran;

@@ -45,7 +45,7 @@ CableLoopOutput CableLoop::Position(
   CableLoopOutput out;
   out.tension.resize(m);
   for (int i = 0; i < m; ++i) {
-    const float e = error(i);
+    const float e = taking_up_ ? motion_error(i) : error(i);
     const float wind = -rate(i);
     float push = gains_.position_kp * e +
                  gains_.position_ki * length_integral_[i];

@@ -36,6 +36,8 @@ void ModuleController::Configure(const Parameters& p,
   out_.tension = core::CableVector<float>::Zero(m);
   mode_ = Mode::kJointAngles;
   hold_ = false;
+  take_up_.Stop();
+  loop_.set_taking_up(false);
   configured_ = true;
 }
 
@@ -73,9 +75,22 @@ void ModuleController::EstimatePose() {
 void ModuleController::Engage(Mode mode) {
   mode_ = mode;
   hold_ = false;
+  has_pending_joints_ = false;
+  has_pending_lengths_ = false;
+  // Mode -3 needs no taut cables to start: its tension loop is the take-up.
+  if (mode == Mode::kCableTensions) {
+    take_up_.Stop();
+  } else {
+    take_up_.Start();
+  }
+  loop_.set_taking_up(take_up_.active());
+  EngageReference();
+}
+
+void ModuleController::EngageReference() {
   loop_.Reset();
   following_.setZero();
-  if (mode == Mode::kJointAngles) {
+  if (mode_ == Mode::kJointAngles) {
     EstimatePose();
     if (m_.pose_known) {
       setpoint_.ResetJoints(m_.joints);
@@ -86,6 +101,19 @@ void ModuleController::Engage(Mode mode) {
   // only serves a quick stop), and mode -1 without a pose (the FK residual
   // fault follows).
   setpoint_.ResetLengths(m_.length);
+}
+
+void ModuleController::FinishTakeUp() {
+  loop_.set_taking_up(false);
+  EngageReference();
+  if (hold_) return;
+  int joint = -1;
+  if (has_pending_joints_ && setpoint_.joint_mode()) {
+    setpoint_.SetJointTarget(pending_joints_, &joint);
+  }
+  if (has_pending_lengths_ && mode_ == Mode::kCableLengths) {
+    setpoint_.SetLengthTarget(pending_lengths_);
+  }
 }
 
 void ModuleController::Hold() {
@@ -102,14 +130,28 @@ void ModuleController::Hold() {
 SetpointResult ModuleController::SetJointTarget(
     const core::JointVector<float>& q, int* joint) {
   *joint = -1;
-  if (mode_ != Mode::kJointAngles || hold_ || !setpoint_.joint_mode()) {
-    return SetpointResult::kIgnored;
+  if (mode_ != Mode::kJointAngles || hold_) return SetpointResult::kIgnored;
+  // While taking up, the latest accepted target waits for the pose.
+  if (take_up_.active()) {
+    const SetpointResult r = setpoint_.CheckJointTarget(q, joint);
+    if (r == SetpointResult::kAccepted) {
+      pending_joints_ = q;
+      has_pending_joints_ = true;
+    }
+    return r;
   }
+  if (!setpoint_.joint_mode()) return SetpointResult::kIgnored;
   return setpoint_.SetJointTarget(q, joint);
 }
 
 bool ModuleController::SetLengthTarget(const core::CableVector<float>& l) {
   if (mode_ != Mode::kCableLengths || hold_) return true;
+  if (take_up_.active()) {
+    if (!setpoint_.CheckLengthTarget(l)) return false;
+    pending_lengths_ = l;
+    has_pending_lengths_ = true;
+    return true;
+  }
   return setpoint_.SetLengthTarget(l);
 }
 
@@ -117,26 +159,32 @@ void ModuleController::SetTensionTarget(const core::CableVector<float>& t) {
   if (t.size() == tension_target_.size()) tension_target_ = t;
 }
 
-void ModuleController::UpdateFeedforward() {
+core::CableVector<float> ModuleController::PretensionLevels() const {
   const float lo = loop_.min_tension();
   const float hi = loop_.max_tension();
   const float level = lo + kPretensionFraction * (hi - lo);
-  core::CableVector<float> levels = tension_target_.cwiseMax(level);
-  levels = levels.cwiseMin(hi);
+  const core::CableVector<float> levels = tension_target_.cwiseMax(level);
+  return levels.cwiseMin(hi);
+}
+
+void ModuleController::UpdateFeedforward() {
+  const core::CableVector<float> levels = PretensionLevels();
   // The reference pose where there is one (mode -1), else the measured one;
   // with neither, no balance is known: uniform levels, integrate all.
   const int m = params_.cables();
   if (setpoint_.joint_mode()) {
     null_projector_ = NullProjector(
         geometry_, core::ModuleRotation(geometry_, setpoint_.joints()));
-  } else if (m_.pose_known) {
+  } else if (m_.pose_known || take_up_.active()) {
+    // Taking up without a pose: the last one found, or home, is the best
+    // guess of where the slack lies.
     null_projector_ = NullProjector(geometry_, m_.rotation);
   } else {
     null_projector_ = CableProjector::Zero(m, m);
     feedforward_ = levels;
     return;
   }
-  feedforward_ = Pretension(null_projector_, levels, hi);
+  feedforward_ = Pretension(null_projector_, levels, loop_.max_tension());
 }
 
 void ModuleController::Drive(float dt, hal::Motors& motors) {
@@ -154,9 +202,13 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
   for (int i = 0; i < out_.tension.size(); ++i) {
     motors.SetTorque(i, units_.MotorTorque(out_.tension(i)));
   }
+  if (take_up_.Step(m_.tension, m_.rate, loop_.min_tension(), dt)) {
+    FinishTakeUp();
+  }
 }
 
 bool ModuleController::target_reached() const {
+  if (take_up_.active()) return false;
   if (position_control()) {
     return setpoint_.at_target() &&
            following_.cwiseAbs().maxCoeff() <= kTargetWindowMm;

@@ -62,14 +62,30 @@ void SafetyMonitor::CheckJoints(const core::JointVector<float>& q,
   }
 }
 
+void SafetyMonitor::CheckTakeUp(const core::CableVector<float>& t,
+                                bool taking_up, float dt, FaultSet* present) {
+  take_up_s_ = taking_up ? take_up_s_ + dt : 0.0f;
+  if (take_up_s_ < kTakeUpTimeoutS - 0.5f * dt || t.size() == 0) return;
+  int slackest = 0;
+  for (int i = 1; i < t.size(); ++i) {
+    // A NaN reading is the one to name.
+    if (!(t(i) >= t(slackest))) slackest = i;
+  }
+  *present |= kFaultTensionLow;
+  Record(kFaultTensionLow, static_cast<uint8_t>(slackest + 1), t(slackest));
+}
+
 FaultSet SafetyMonitor::Check(const SafetyInputs& in, float dt) {
   FaultSet present = 0;
   if (in.estop) present |= kFaultEStop;
   if (in.heartbeat_lost) present |= kFaultHeartbeat;
   if (in.tension != nullptr) {
-    CheckTension(*in.tension, in.operation_enabled, dt, &present);
+    CheckTension(*in.tension, in.operation_enabled && !in.taking_up, dt,
+                 &present);
+    CheckTakeUp(*in.tension, in.drives_on && in.taking_up, dt, &present);
   }
-  if (in.drives_on && in.position_control && in.following != nullptr) {
+  if (in.drives_on && in.position_control && !in.taking_up &&
+      in.following != nullptr) {
     const core::CableVector<float>& e = *in.following;
     for (int i = 0; i < e.size(); ++i) {
       if (!(std::fabs(e(i)) <= following_mm_)) {
@@ -79,17 +95,17 @@ FaultSet SafetyMonitor::Check(const SafetyInputs& in, float dt) {
       }
     }
   }
-  driven_s_ = in.drives_on ? driven_s_ + dt : 0.0f;
+  const bool taut = in.drives_on && !in.taking_up;
+  driven_s_ = taut ? driven_s_ + dt : 0.0f;
   if (in.pose_known) {
     // Only a taut module's residual says its sensors disagree: with the drives
-    // off the cables go slack and fit no rigid pose (a latched fault could then
-    // never be reset), and after enabling the pre-tension needs time to take
-    // the slack up.
+    // off, or still taking up, the cables may be slack and fit no rigid pose
+    // (a latched fault could then never be reset).
     if (driven_s_ >= kResidualSettleS && !(in.fk_residual <= residual_mm_)) {
       present |= kFaultFkResidual;
       Record(kFaultFkResidual, 0, in.fk_residual);
     }
-    if (in.drives_on && in.joints != nullptr) CheckJoints(*in.joints, &present);
+    if (taut && in.joints != nullptr) CheckJoints(*in.joints, &present);
   }
   return present;
 }

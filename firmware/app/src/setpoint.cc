@@ -67,8 +67,8 @@ void SetpointGenerator::ResetLengths(const core::CableVector<float>& l) {
   limited_ = false;
 }
 
-SetpointResult SetpointGenerator::SetJointTarget(
-    const core::JointVector<float>& q, int* joint) {
+SetpointResult SetpointGenerator::CheckJointTarget(
+    const core::JointVector<float>& q, int* joint) const {
   const int n = geometry_.dof();
   *joint = -1;
   if (q.size() != n) return SetpointResult::kOutOfLimits;
@@ -84,6 +84,23 @@ SetpointResult SetpointGenerator::SetJointTarget(
   if (!core::IsTensionClosed(core::Structure(geometry_, cables))) {
     return SetpointResult::kNotTensionClosed;
   }
+  return SetpointResult::kAccepted;
+}
+
+bool SetpointGenerator::CheckLengthTarget(
+    const core::CableVector<float>& l) const {
+  if (l.size() != geometry_.cables()) return false;
+  for (int i = 0; i < l.size(); ++i) {
+    if (!std::isfinite(l(i)) || !(l(i) > 0.0f)) return false;
+  }
+  return true;
+}
+
+SetpointResult SetpointGenerator::SetJointTarget(
+    const core::JointVector<float>& q, int* joint) {
+  const SetpointResult checked = CheckJointTarget(q, joint);
+  if (checked != SetpointResult::kAccepted) return checked;
+  const int n = geometry_.dof();
   q_target_ = q;
   const float rate = limits_.max_joint_rate_rad_s;
   const core::JointVector<float> d = JointError();
@@ -96,10 +113,7 @@ SetpointResult SetpointGenerator::SetJointTarget(
 }
 
 bool SetpointGenerator::SetLengthTarget(const core::CableVector<float>& l) {
-  if (l.size() != l_.size()) return false;
-  for (int i = 0; i < l.size(); ++i) {
-    if (!std::isfinite(l(i)) || !(l(i) > 0.0f)) return false;
-  }
+  if (!CheckLengthTarget(l)) return false;
   l_target_ = l;
   l_speed_ = (l_target_ - l_) / limits_.interpolation_s;
   at_target_ = false;

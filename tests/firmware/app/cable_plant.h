@@ -87,6 +87,9 @@ class CablePlant {
     }
     return t;
   }
+  // Pays `mm` more of cable out of drum i, as a drum turning free while
+  // unpowered does: slack.
+  void PayOut(int i, double mm) { s_(i) += mm * 1e-3; }
   // Cable paid out per drum, mm, and its rate, mm/s.
   core::CableVector<double> PaidOutMm() const { return s_ * 1e3; }
   core::CableVector<double> PayoutRateMmS() const { return s_dot_ * 1e3; }

@@ -277,6 +277,49 @@ TEST(ModuleController, TheTensionLoopTracksTensionSetpoints) {
   }
 }
 
+// A module enabled with slack cables (drums that turned free while
+// unpowered) first takes the slack up, holding the pose the FK fits best,
+// and only then starts position control from the taut cables: no
+// following error is left to fault on (take_up.h), and a setpoint sent
+// with the enable is started then, not lost.
+TEST(ModuleController, SlackIsTakenUpBeforePositionControlStarts) {
+  for (uint8_t node : {testing::kShoulder, testing::kElbow, testing::kWrist}) {
+    Rig rig(FactoryParameters(node));
+    const int m = rig.p.cables();
+    for (int i = 0; i < m; i += 2) rig.plant.PayOut(i, 8.0 + i);
+    rig.plant.Write(&rig.encoders, &rig.sensors);
+    rig.controller.Sense(rig.encoders, rig.sensors, kDt);
+    rig.controller.Engage(Mode::kJointAngles);
+    ASSERT_TRUE(rig.controller.taking_up()) << int{node};
+    EXPECT_FALSE(rig.controller.target_reached());
+    const core::JointVector<float> target =
+        node == testing::kElbow ? Joints({0.5f}) : Joints({0.5f, 0.3f, 0.1f});
+    EXPECT_EQ(Target(rig.controller, target), SetpointResult::kAccepted);
+    int took = -1;
+    rig.Run(1.0, [&](int k) {
+      if (took < 0 && !rig.controller.taking_up()) took = k;
+    });
+    ASSERT_GE(took, 0) << int{node};
+    EXPECT_LT(took * kDt, 0.5) << int{node};
+    rig.Run(3.0);
+    EXPECT_LT(JointDistance(rig.PlantJoints(), target), 3.0 * M_PI / 180)
+        << int{node};
+    EXPECT_LT(rig.controller.following().cwiseAbs().maxCoeff(),
+              rig.p.limits.following_error_mm);
+    EXPECT_GE(rig.plant.Tensions().minCoeff(), 0.9 * rig.p.limits.min_tension_n);
+    EXPECT_GE(rig.min_command, rig.p.limits.min_tension_n);
+    EXPECT_LE(rig.max_command, rig.p.CommandMaxTension());
+  }
+}
+
+// In mode -3 the tension loop is the take-up: it starts at once.
+TEST(ModuleController, TensionModeNeedsNoTakeUp) {
+  Rig rig(FactoryParameters(testing::kElbow));
+  rig.plant.PayOut(0, 8.0);
+  rig.controller.Engage(Mode::kCableTensions);
+  EXPECT_FALSE(rig.controller.taking_up());
+}
+
 TEST(ModuleController, QuickStopHoldsThePoseReachedSoFar) {
   Rig rig(FactoryParameters(testing::kElbow));
   rig.controller.Engage(Mode::kJointAngles);

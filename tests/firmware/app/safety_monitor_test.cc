@@ -152,6 +152,30 @@ TEST(SafetyMonitor, TheFkResidualIsASensorConsistencyCheck) {
   EXPECT_EQ(s.Check(x.in, kDt), 0);
 }
 
+// While the slack is taken up (take_up.h) the checks that assume taut
+// cables wait; only a take-up that does not end in time faults, naming the
+// slackest cable.
+TEST(SafetyMonitor, TheTakeUpSuspendsTheTautChecksUntilItsTimeout) {
+  const Parameters p = FactoryParameters(testing::kWrist);
+  SafetyMonitor s(p);
+  Inputs x(6);
+  x.in.taking_up = true;
+  x.tension << 0.0f, 3.0f, 30.0f, 30.0f, 1.0f, 30.0f;  // three slack cables
+  x.following(0) = 10.0f * p.limits.following_error_mm;
+  x.in.fk_residual = 10.0f * p.limits.fk_residual_mm;
+  x.joints(1) = p.geometry.upper_rad[1] + 1.0f;
+  const int steps = static_cast<int>(std::lround(kTakeUpTimeoutS / kDt));
+  for (int k = 1; k < steps; ++k) ASSERT_EQ(s.Check(x.in, kDt), 0) << k;
+  EXPECT_EQ(s.Check(x.in, kDt), kFaultTensionLow);
+  EXPECT_EQ(s.Detail(kFaultTensionLow).item, 1);
+  EXPECT_EQ(s.Detail(kFaultTensionLow).value, 0.0f);
+  // Taut again: the checks apply at once (the residual after its settle).
+  SafetyMonitor t(p);
+  x.in.taking_up = false;
+  x.tension.setConstant(30.0f);
+  EXPECT_EQ(t.Check(x.in, kDt), kFaultFollowing | kFaultJointLimit);
+}
+
 TEST(SafetyMonitor, JointLimitsWithAMarginWhileDriven) {
   const Parameters p = FactoryParameters(testing::kElbow);  // alpha in [0, 140]
   SafetyMonitor s(p);

@@ -22,6 +22,12 @@
 // (integrating it would wind every cable down to T_min). I also stops
 // where a clip would be pushed further (anti-windup).
 //
+// While the module takes up its slack (take_up.h), e in push is (I - N) e
+// too: the null-space part of e is then slack, cable paid out that no pose
+// explains, and the P term would read it as a huge error; left to the
+// feed-forward, it is wound in at the pace the damping sets (w = T_ff / kd,
+// about 0.25 m/s with the defaults), while the pose is held.
+//
 // Tension: with T_sp clipped to [T_min, T_max] and err = T_sp - T_meas,
 //   T = clamp(T_sp + kp_t err + ki_t J - kd w - kd overspeed, T_min, T_max)
 // where J integrates err (anti-windup as above). The drum and its cable are
@@ -53,6 +59,9 @@ class CableLoop {
 
   // Clears the integrators (on enable, and on a change of mode).
   void Reset();
+  // Whether the module is taking up slack (only the motion part of the
+  // length error pushes).
+  void set_taking_up(bool taking_up) { taking_up_ = taking_up; }
 
   // Position control of every cable. Vectors have the module's m entries:
   // measured lengths (mm) and rates (mm/s), references, and the
@@ -78,6 +87,7 @@ class CableLoop {
   float max_speed_ = 0.0f;
   float min_tension_ = 0.0f;
   float max_tension_ = 0.0f;
+  bool taking_up_ = false;
   float length_integral_[kMaxCables] = {};   // mm s
   float tension_integral_[kMaxCables] = {};  // N s
 };

@@ -18,6 +18,7 @@
 #include "cdra/app/parameters.h"
 #include "cdra/app/rate_estimator.h"
 #include "cdra/app/setpoint.h"
+#include "cdra/app/take_up.h"
 #include "cdra/core/module.h"
 #include "cdra/core/types.h"
 #include "cdra/hal/hal.h"
@@ -77,14 +78,21 @@ class ModuleController {
   const ModuleMeasurement& measurement() const { return m_; }
 
   // Starts controlling in `mode` from the measured state: the references
-  // are the measured pose or lengths, the loops' integrators cleared.
+  // are the measured pose or lengths, the loops' integrators cleared. The
+  // position modes take up the slack first (take_up.h), and then start
+  // again from the taut cables.
   void Engage(Mode mode);
+  // Whether a position mode is still taking up the slack.
+  bool taking_up() const { return take_up_.active(); }
   Mode mode() const { return mode_; }
   // Quick stop: hold the cables where the reference is now (in mode -3,
-  // where the measured lengths are), under position control.
+  // where the measured lengths are), under position control; while taking
+  // up, then where the taut cables are.
   void Hold();
 
-  // Setpoints; see SetpointGenerator. Ignored outside their mode.
+  // Setpoints; see SetpointGenerator. Ignored outside their mode. While
+  // taking up, the latest accepted one is started once the cables are taut
+  // (so that a setpoint sent with the enable is not lost).
   SetpointResult SetJointTarget(const core::JointVector<float>& q,
                                 int* joint);
   bool SetLengthTarget(const core::CableVector<float>& l);
@@ -114,11 +122,23 @@ class ModuleController {
   bool configured_ = false;
   int32_t home_counts_[kMaxCables] = {};
   int home_cables_ = 0;
+  // The pre-tension levels: the tension setpoints, at least the default.
+  core::CableVector<float> PretensionLevels() const;
   void UpdateFeedforward();
+  // The references from the measured state, the integrators cleared.
+  void EngageReference();
+  // The end of the take-up: the references again from the now taut cables,
+  // then the pending setpoint.
+  void FinishTakeUp();
 
   ModuleMeasurement m_;
   Mode mode_ = Mode::kJointAngles;
   bool hold_ = false;
+  TakeUp take_up_;
+  core::JointVector<float> pending_joints_;
+  core::CableVector<float> pending_lengths_;
+  bool has_pending_joints_ = false;
+  bool has_pending_lengths_ = false;
   core::CableVector<float> tension_target_;
   core::CableVector<float> following_;
   core::CableVector<float> feedforward_;

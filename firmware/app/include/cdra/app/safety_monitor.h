@@ -6,17 +6,18 @@
 // Thresholds:
 // - tension: the loops command [T_min, T_max] (0x2060 sub 1, 2), so a
 //   measurement sitting on a bound is normal. A fault is a cable held below
-//   kTensionLowFraction * T_min while operation is enabled (slack or broken
-//   cable, dead sensor) or above (1 + kTensionHighMargin) * T_max at any
-//   time (overload, collision), either for kTensionPersistS: one noisy
-//   sample is no fault.
+//   kTensionLowFraction * T_min while operation is enabled past the take-up
+//   (slack or broken cable, dead sensor), a take-up not done within
+//   kTakeUpTimeoutS (the item: the slackest cable), or a
+//   cable above (1 + kTensionHighMargin) * T_max at any time (overload,
+//   collision), held kTensionPersistS: one noisy sample is no fault.
 // - following error: |l - l_ref| above 0x2060 sub 3 on any position-
 //   controlled cable while the drives are on.
 // - FK residual (fk_result.h): the redundant cables disagree with every
 //   rigid pose by more than 0x2060 sub 4, or no pose fits at all; checked
 //   whenever the module is configured.
 // - joint limit: a measured angle beyond 0x2020/0x2021 by more than
-//   kJointLimitMarginRad while the drives are on (the elbow rests on its
+//   kJointLimitMarginRad while the drives are on past the take-up (the elbow rests on its
 //   lower limit, alpha = 0, so the margin absorbs sensor noise).
 #ifndef CDRA_APP_SAFETY_MONITOR_H_
 #define CDRA_APP_SAFETY_MONITOR_H_
@@ -25,6 +26,7 @@
 
 #include "cdra/app/faults.h"
 #include "cdra/app/parameters.h"
+#include "cdra/app/take_up.h"
 #include "cdra/core/types.h"
 
 namespace cdra::app {
@@ -33,8 +35,9 @@ inline constexpr float kTensionLowFraction = 0.5f;
 inline constexpr float kTensionHighMargin = 0.1f;
 inline constexpr float kTensionPersistS = 0.05f;
 inline constexpr float kJointLimitMarginRad = 0.05f;
-// The FK residual is judged only after the drives have been on this long:
-// cables left slack while unpowered need the pre-tension to take them up.
+// The FK residual is judged only once the drives have been on, past any
+// take-up (take_up.h), this long: in mode -3 the tension loop itself takes
+// the slack up.
 inline constexpr float kResidualSettleS = 0.5f;
 
 struct SafetyInputs {
@@ -42,7 +45,8 @@ struct SafetyInputs {
   bool heartbeat_lost = false;
   bool drives_on = false;           // operation enabled or quick stop
   bool operation_enabled = false;
-  bool position_control = false;    // modes -1 and -2
+  bool position_control = false;    // modes -1 and -2, past the take-up
+  bool taking_up = false;           // take_up.h: the cables may be slack
   const core::CableVector<float>* tension = nullptr;    // measured, N
   const core::CableVector<float>* following = nullptr;  // l - l_ref, mm
   bool pose_known = false;          // the FK below ran
@@ -72,6 +76,8 @@ class SafetyMonitor {
   void CheckTension(const core::CableVector<float>& t, bool low_armed,
                     float dt, FaultSet* present);
   void CheckJoints(const core::JointVector<float>& q, FaultSet* present);
+  void CheckTakeUp(const core::CableVector<float>& t, bool taking_up,
+                   float dt, FaultSet* present);
   void Record(Fault f, uint8_t item, float value);
 
   float low_n_ = 0.0f;
@@ -83,6 +89,7 @@ class SafetyMonitor {
   float low_time_[kMaxCables] = {};   // s below the low threshold
   float high_time_[kMaxCables] = {};  // s above the high threshold
   float driven_s_ = 0.0f;             // s since the drives came on
+  float take_up_s_ = 0.0f;            // s of the current take-up
   FaultDetail detail_[kFaultCount];
 };
 

@@ -50,9 +50,14 @@ class SetpointGenerator {
   // cannot hold that pose, and the platform would collapse into another.
   SetpointResult SetJointTarget(const core::JointVector<float>& q,
                                 int* joint);
+  // SetJointTarget's checks alone, changing nothing.
+  SetpointResult CheckJointTarget(const core::JointVector<float>& q,
+                                  int* joint) const;
   // A new cable-length target (mode -2); false if a length is not positive
   // and finite.
   bool SetLengthTarget(const core::CableVector<float>& l);
+  // SetLengthTarget's check alone.
+  bool CheckLengthTarget(const core::CableVector<float>& l) const;
 
   // Quick stop: the current reference becomes the target.
   void Hold();
