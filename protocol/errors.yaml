@@ -87,6 +87,15 @@ emcy:
     value: {type: u32, unit: bytes}
     when: an RPDO arrived with fewer data bytes than its mapping; it is not processed
       (value = the received DLC)
+  - code: 0x8220
+    name: pdo_length_exceeded
+    register: [generic, communication]
+    fault: false
+    item: rpdo
+    value: {type: u32, unit: bytes}
+    when: an RPDO arrived with more data bytes than its mapping; it is not processed
+      (value = the received DLC; the default RPDO1 maps all 8 bytes, so only a shorter
+      mapping can see it)
   - code: 0x8240
     name: sync_length
     register: [generic, communication]
@@ -182,6 +191,9 @@ sdo_abort:
   - code: 0x06070012
     name: length_too_high
     when: a download longer than a string object's capacity
+  - code: 0x06070013
+    name: length_too_low
+    when: a download to a string object that ends before the size it indicated
   - code: 0x06090011
     name: no_subindex
     when: the index exists but the sub-index does not

@@ -13,6 +13,18 @@ add_custom_command(
   DEPENDS ${CDRA_EDS} ${CDRA_OD_GENERATOR}
   COMMENT "Generating the object dictionary from protocol/cdra.eds")
 
+# The EMCY codes, error-register bits and SDO abort codes, generated from
+# protocol/errors.yaml (protocol/tools/gen_errors_cpp.py).
+set(CDRA_ERRORS_YAML ${PROJECT_SOURCE_DIR}/protocol/errors.yaml)
+set(CDRA_ERRORS_GENERATOR ${PROJECT_SOURCE_DIR}/protocol/tools/gen_errors_cpp.py)
+set(CDRA_ERRORS_HEADER ${CDRA_OD_DIR}/cdra/canopen/generated/cdra_errors.h)
+add_custom_command(
+  OUTPUT ${CDRA_ERRORS_HEADER}
+  COMMAND Python3::Interpreter ${CDRA_ERRORS_GENERATOR}
+          ${CDRA_ERRORS_YAML} ${CDRA_OD_DIR}
+  DEPENDS ${CDRA_ERRORS_YAML} ${CDRA_ERRORS_GENERATOR}
+  COMMENT "Generating the error codes from protocol/errors.yaml")
+
 add_library(cdra_canopen STATIC
   src/emcy_producer.cc
   src/heartbeat_consumer.cc
@@ -26,7 +38,8 @@ add_library(cdra_canopen STATIC
   src/sdo_server.cc
   src/sync_consumer.cc
   src/tpdo.cc
-  ${CDRA_OD_SOURCES})
+  ${CDRA_OD_SOURCES}
+  ${CDRA_ERRORS_HEADER})
 target_include_directories(cdra_canopen PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CDRA_OD_DIR})

@@ -391,6 +391,7 @@ def emcy_vectors() -> list[dict]:
         ("heartbeat-lost", 0x8130, "heartbeat_lost", 0x11, 0, u32(HOST_ID), HOST_ID),
         ("bus-off-recovered", 0x8140, "bus_off_recovered", 0x11, 0, bytes(4), None),
         ("pdo-length", 0x8210, "pdo_length", 0x11, 1, u32(4), 4),
+        ("pdo-length-exceeded", 0x8220, "pdo_length_exceeded", 0x11, 1, u32(8), 8),
         ("sync-length", 0x8240, "sync_length", 0x11, 0, u32(1), 1),
         ("rpdo-timeout", 0x8250, "rpdo_timeout", 0x11, 1, bytes(4), None),
         ("following-error", 0x8611, "following_error", 0x21, 4, f32(6.25), 6.25),

@@ -66,7 +66,7 @@ void App::OnReset(canopen::ResetKind kind) {
       }
     }
     if (persistence_.last_load() == ParameterStore::LoadResult::kCorrupt) {
-      node_.RaiseError(kEmcyStorageInvalid, kEmcyStorageInvalidBits);
+      node_.RaiseError(kEmcyStorageInvalid, kEmcyStorageInvalidRegister);
     }
   }
   // A reset restarts the EMCY service, so the drive starts afresh too:
@@ -212,7 +212,7 @@ void App::ApplyJointSetpoint() {
       const float value = joint >= 0
                               ? q(joint)
                               : std::numeric_limits<float>::quiet_NaN();
-      node_.RaiseError(kEmcySetpointRejected, kEmcySetpointRejectedBits,
+      node_.RaiseError(kEmcySetpointRejected, kEmcySetpointRejectedRegister,
                        static_cast<uint8_t>(joint + 1), FloatBits(value));
       return;
     }

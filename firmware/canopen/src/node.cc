@@ -161,7 +161,7 @@ void Node::ConfigureHeartbeatConsumer() {
   for (uint8_t sub = 1; sub <= n; ++sub) {
     consumer_.Configure(sub - 1u, od_.Get<uint32_t>(kConsumerIndex, sub, 0));
   }
-  if (lost_count_ > 0) emcy_.Clear(kEmcyHeartbeat);
+  if (lost_count_ > 0) emcy_.Clear(kEmcyHeartbeatLost);
   lost_count_ = 0;
 }
 
@@ -179,7 +179,7 @@ void Node::Dispatch(const hal::CanFrame& frame, uint64_t now_us) {
         OnSync(counter, now_us);
         return;
       case SyncConsumer::Result::kBadLength:
-        emcy_.Raise(kEmcySyncLength, kErrorCommunication, 0, frame.dlc);
+        emcy_.Raise(kEmcySyncLength, kEmcySyncLengthRegister, 0, frame.dlc);
         return;
       case SyncConsumer::Result::kNotSync:
         break;
@@ -243,10 +243,10 @@ bool Node::OnRpdo(const hal::CanFrame& frame, uint64_t now_us) {
       case Rpdo::Result::kNotMine:
         continue;
       case Rpdo::Result::kTooShort:
-        emcy_.Raise(kEmcyPdoLength, kErrorCommunication, number, frame.dlc);
+        emcy_.Raise(kEmcyPdoLength, kEmcyPdoLengthRegister, number, frame.dlc);
         return true;
       case Rpdo::Result::kTooLong:
-        emcy_.Raise(kEmcyPdoLengthExceeded, kErrorCommunication, number,
+        emcy_.Raise(kEmcyPdoLengthExceeded, kEmcyPdoLengthExceededRegister, number,
                     frame.dlc);
         return true;
       case Rpdo::Result::kWritten:
@@ -269,7 +269,7 @@ void Node::OnHeartbeat(const hal::CanFrame& frame, uint64_t now_us) {
       HeartbeatConsumer::Event::kResumed) {
     return;
   }
-  if (--lost_count_ == 0) emcy_.Clear(kEmcyHeartbeat);
+  if (--lost_count_ == 0) emcy_.Clear(kEmcyHeartbeatLost);
   listener_.OnHeartbeatResumed(id);
 }
 
@@ -281,7 +281,7 @@ void Node::RunTimers(uint64_t now_us) {
   if (PdoAllowed(state_)) {
     for (size_t i = 0; i < rpdo_count_; ++i) {
       if (rpdos_[i].DeadlineMissed(now_us)) {
-        emcy_.Raise(kEmcyRpdoTimeout, kErrorCommunication,
+        emcy_.Raise(kEmcyRpdoTimeout, kEmcyRpdoTimeoutRegister,
                     static_cast<uint8_t>(i + 1), 0);
       }
     }
@@ -308,7 +308,7 @@ void Node::FlushEmcy(uint64_t now_us) {
 // the EMCY, then take the NMT reaction 0x1029 sub 1 asks for.
 void Node::HeartbeatLost(uint8_t node_id) {
   ++lost_count_;
-  emcy_.Raise(kEmcyHeartbeat, kErrorCommunication, 0, node_id);
+  emcy_.Raise(kEmcyHeartbeatLost, kEmcyHeartbeatLostRegister, 0, node_id);
   listener_.OnHeartbeatLost(node_id);
   const uint64_t now_us = clock_.NowMicros();
   FlushEmcy(now_us);
@@ -356,16 +356,16 @@ SdoAbort Node::CheckWrite(const OdEntry& entry, const uint8_t* data) const {
   switch (index) {
     case kStoreIndex:
       return value == kSaveSignature ? SdoAbort::kNone
-                                     : SdoAbort::kCannotStore;
+                                     : SdoAbort::kStoreSignature;
     case kRestoreIndex:
       return value == kLoadSignature ? SdoAbort::kNone
-                                     : SdoAbort::kCannotStore;
+                                     : SdoAbort::kStoreSignature;
     case kErrorFieldIndex:
-      return value == 0 ? SdoAbort::kNone : SdoAbort::kValueRange;
+      return value == 0 ? SdoAbort::kNone : SdoAbort::kInvalidValue;
     case kSyncCobIdIndex:
       // This node consumes SYNC only, on an 11-bit id.
       return (value & (kCobIdSyncGen | kCobIdExtended)) != 0
-                 ? SdoAbort::kValueRange
+                 ? SdoAbort::kInvalidValue
                  : SdoAbort::kNone;
     default:
       break;
@@ -376,18 +376,18 @@ SdoAbort Node::CheckWrite(const OdEntry& entry, const uint8_t* data) const {
   const uint32_t current = od_.Get<uint32_t>(index, kPdoCobIdSub, 0);
   switch (entry.subindex) {
     case kPdoCobIdSub:
-      if ((value & kCobIdExtended) != 0) return SdoAbort::kValueRange;
+      if ((value & kCobIdExtended) != 0) return SdoAbort::kInvalidValue;
       if (!CobIdValid(value)) return SdoAbort::kNone;
-      if (IsRestrictedCanId(CanId(value))) return SdoAbort::kValueRange;
+      if (IsRestrictedCanId(CanId(value))) return SdoAbort::kInvalidValue;
       return CobIdValid(current) && CanId(value) != CanId(current)
-                 ? SdoAbort::kValueRange
+                 ? SdoAbort::kInvalidValue
                  : SdoAbort::kNone;
     case kPdoTypeSub:
       return PdoTypeSupported(static_cast<uint8_t>(value))
                  ? SdoAbort::kNone
-                 : SdoAbort::kValueRange;
+                 : SdoAbort::kInvalidValue;
     case kPdoInhibitSub:
-      return CobIdValid(current) ? SdoAbort::kValueRange : SdoAbort::kNone;
+      return CobIdValid(current) ? SdoAbort::kInvalidValue : SdoAbort::kNone;
     default:
       return SdoAbort::kNone;
   }

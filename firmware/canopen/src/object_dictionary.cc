@@ -16,7 +16,7 @@ SdoAbort CheckLimits(const void* limits, const uint8_t* data) {
   if (value < bounds[0]) return SdoAbort::kValueTooLow;
   if (bounds[1] < value) return SdoAbort::kValueTooHigh;
   // A NaN passes neither comparison; it is no valid parameter either.
-  if (!(value == value)) return SdoAbort::kValueRange;
+  if (!(value == value)) return SdoAbort::kInvalidValue;
   return SdoAbort::kNone;
 }
 

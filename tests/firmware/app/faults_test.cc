@@ -30,10 +30,11 @@ std::string Trim(std::string s) {
 // "- code:" starts an entry, then "name:", "register: [...]", "fault:").
 std::map<uint16_t, Declared> ReadErrorsYaml() {
   const std::map<std::string, uint8_t> bit = {
-      {"generic", kRegGeneric},         {"current", 1u << 1},
-      {"voltage", 1u << 2},             {"temperature", 1u << 3},
-      {"communication", kRegCommunication}, {"device_profile", kRegDeviceProfile},
-      {"manufacturer", kRegManufacturer}};
+      {"generic", canopen::kErrorGeneric}, {"current", canopen::kErrorCurrent},
+      {"voltage", canopen::kErrorVoltage}, {"temperature", canopen::kErrorTemperature},
+      {"communication", canopen::kErrorCommunication},
+      {"device_profile", canopen::kErrorDeviceProfile},
+      {"manufacturer", canopen::kErrorManufacturer}};
   std::ifstream in(std::string(CDRA_SOURCE_DIR) + "/protocol/errors.yaml");
   EXPECT_TRUE(in.good());
   std::map<uint16_t, Declared> out;
@@ -84,11 +85,11 @@ TEST(Faults, MatchTheirDeclarationInErrorsYaml) {
   const Declared& storage = yaml.at(kEmcyStorageInvalid);
   EXPECT_EQ(storage.name, "storage_invalid");
   EXPECT_FALSE(storage.fault);
-  EXPECT_EQ(storage.bits, kEmcyStorageInvalidBits);
+  EXPECT_EQ(storage.bits, kEmcyStorageInvalidRegister);
   const Declared& rejected = yaml.at(kEmcySetpointRejected);
   EXPECT_EQ(rejected.name, "setpoint_rejected");
   EXPECT_FALSE(rejected.fault);
-  EXPECT_EQ(rejected.bits, kEmcySetpointRejectedBits);
+  EXPECT_EQ(rejected.bits, kEmcySetpointRejectedRegister);
 }
 
 TEST(Faults, TheFirstLatchedFaultIsTheErrorCode) {

@@ -128,7 +128,7 @@ TEST(ObjectDictionary, ChecksLimits) {
   EXPECT_EQ(Check(od, 0x2012, 0, 10.5f), SdoAbort::kValueTooHigh);
   EXPECT_EQ(Check(od, 0x2012, 0, -0.5f), SdoAbort::kValueTooLow);
   EXPECT_EQ(Check(od, 0x2012, 0, std::numeric_limits<float>::quiet_NaN()),
-            SdoAbort::kValueRange);
+            SdoAbort::kInvalidValue);
   // INTEGER16 in [-100, 0x0064].
   EXPECT_EQ(Check(od, 0x2041, 0, int16_t{-100}), SdoAbort::kNone);
   EXPECT_EQ(Check(od, 0x2041, 0, int16_t{-101}), SdoAbort::kValueTooLow);

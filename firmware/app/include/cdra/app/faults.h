@@ -1,10 +1,13 @@
 // The faults that stop a module, with the EMCY codes and error-register
-// bits protocol/errors.yaml declares for them (the "fault: true" codes);
-// faults_test checks the table against that file.
+// bits protocol/errors.yaml declares for them (the "fault: true" codes,
+// generated into cdra_errors.h); faults_test checks that every fault there
+// has its bit here.
 #ifndef CDRA_APP_FAULTS_H_
 #define CDRA_APP_FAULTS_H_
 
 #include <cstdint>
+
+#include "cdra/canopen/generated/cdra_errors.h"
 
 namespace cdra::app {
 
@@ -26,12 +29,6 @@ inline constexpr int kFaultCount = 8;
 
 inline constexpr Fault FaultBit(int k) { return static_cast<Fault>(1u << k); }
 
-// Error register bits (CiA 301, errors.yaml error_register_bits).
-inline constexpr uint8_t kRegGeneric = 1u << 0;
-inline constexpr uint8_t kRegCommunication = 1u << 4;
-inline constexpr uint8_t kRegDeviceProfile = 1u << 5;
-inline constexpr uint8_t kRegManufacturer = 1u << 7;
-
 struct FaultInfo {
   uint16_t emcy_code;
   uint8_t register_bits;
@@ -39,33 +36,35 @@ struct FaultInfo {
 };
 
 constexpr FaultInfo Describe(Fault f) {
+  using namespace canopen;  // NOLINT: the generated error constants
   switch (f) {
     case kFaultEStop:
-      return {0xFF06, kRegGeneric | kRegManufacturer, "estop"};
+      return {kEmcyEstop, kEmcyEstopRegister, "estop"};
     case kFaultHeartbeat:
-      return {0x8130, kRegGeneric | kRegCommunication, "heartbeat_lost"};
+      return {kEmcyHeartbeatLost, kEmcyHeartbeatLostRegister, "heartbeat_lost"};
     case kFaultTensionHigh:
-      return {0xFF01, kRegGeneric | kRegManufacturer, "tension_high"};
+      return {kEmcyTensionHigh, kEmcyTensionHighRegister, "tension_high"};
     case kFaultTensionLow:
-      return {0xFF02, kRegGeneric | kRegManufacturer, "tension_low"};
+      return {kEmcyTensionLow, kEmcyTensionLowRegister, "tension_low"};
     case kFaultFkResidual:
-      return {0xFF03, kRegGeneric | kRegManufacturer, "fk_residual"};
+      return {kEmcyFkResidual, kEmcyFkResidualRegister, "fk_residual"};
     case kFaultJointLimit:
-      return {0xFF04, kRegGeneric | kRegManufacturer, "joint_limit"};
+      return {kEmcyJointLimit, kEmcyJointLimitRegister, "joint_limit"};
     case kFaultFollowing:
-      return {0x8611, kRegGeneric | kRegDeviceProfile, "following_error"};
+      return {kEmcyFollowingError, kEmcyFollowingErrorRegister,
+              "following_error"};
     case kFaultParameters:
-      return {0x6320, kRegGeneric | kRegDeviceProfile, "parameter_error"};
+      return {kEmcyParameterError, kEmcyParameterErrorRegister,
+              "parameter_error"};
   }
-  return {0x1000, kRegGeneric, "generic"};
+  return {0x1000, kErrorGeneric, "generic"};
 }
 
 // Non-fault EMCY codes the application raises (errors.yaml, fault: false).
-inline constexpr uint16_t kEmcyStorageInvalid = 0x5530;
-inline constexpr uint8_t kEmcyStorageInvalidBits = kRegGeneric;
-inline constexpr uint16_t kEmcySetpointRejected = 0xFF05;
-inline constexpr uint8_t kEmcySetpointRejectedBits =
-    kRegGeneric | kRegManufacturer;
+using canopen::kEmcySetpointRejected;
+using canopen::kEmcySetpointRejectedRegister;
+using canopen::kEmcyStorageInvalid;
+using canopen::kEmcyStorageInvalidRegister;
 
 // The first (lowest) fault of a set, for 0x603F "error code"; 0 if none.
 inline constexpr uint16_t FirstFaultCode(FaultSet faults) {

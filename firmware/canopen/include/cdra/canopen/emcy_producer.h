@@ -10,30 +10,13 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "cdra/canopen/generated/cdra_errors.h"
 #include "cdra/canopen/object_dictionary.h"
 
 namespace cdra::canopen {
 
-// Error register bits (CiA 301 Table 48).
-enum ErrorRegisterBit : uint8_t {
-  kErrorGeneric = 1 << 0,
-  kErrorCurrent = 1 << 1,
-  kErrorVoltage = 1 << 2,
-  kErrorTemperature = 1 << 3,
-  kErrorCommunication = 1 << 4,
-  kErrorDeviceProfile = 1 << 5,
-  kErrorManufacturer = 1 << 7,
-};
-
-// Emergency error codes the node itself raises (CiA 301 Table 21).
-enum EmcyCode : uint16_t {
-  kEmcyErrorReset = 0x0000,
-  kEmcyHeartbeat = 0x8130,        // life guard / heartbeat consumer timeout
-  kEmcyPdoLength = 0x8210,        // PDO not processed due to length error
-  kEmcyPdoLengthExceeded = 0x8220,
-  kEmcyRpdoTimeout = 0x8250,      // RPDO event timer (deadline) expired
-  kEmcySyncLength = 0x8240,       // unexpected SYNC data length
-};
+// The error-register bits and the EMCY codes are generated from
+// protocol/errors.yaml (cdra_errors.h).
 
 class EmcyProducer {
  public:
