@@ -11,6 +11,7 @@ add_custom_command(
   COMMAND Python3::Interpreter ${CDRA_OD_GENERATOR}
           ${CDRA_EDS} ${CDRA_OD_DIR} cdra_od cdra::canopen::od
   DEPENDS ${CDRA_EDS} ${CDRA_OD_GENERATOR}
+          ${PROJECT_SOURCE_DIR}/protocol/tools/generated_file.py
   COMMENT "Generating the object dictionary from protocol/cdra.eds")
 
 # The EMCY codes, error-register bits and SDO abort codes, generated from
@@ -23,6 +24,7 @@ add_custom_command(
   COMMAND Python3::Interpreter ${CDRA_ERRORS_GENERATOR}
           ${CDRA_ERRORS_YAML} ${CDRA_OD_DIR}
   DEPENDS ${CDRA_ERRORS_YAML} ${CDRA_ERRORS_GENERATOR}
+          ${PROJECT_SOURCE_DIR}/protocol/tools/generated_file.py
   COMMENT "Generating the error codes from protocol/errors.yaml")
 
 add_library(cdra_canopen STATIC

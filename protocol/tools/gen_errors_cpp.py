@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from generated_file import write_if_changed
 
 
 def camel(name: str) -> str:
@@ -80,12 +81,6 @@ enum class SdoAbort : uint32_t {{
 
 #endif  // CDRA_CANOPEN_GENERATED_CDRA_ERRORS_H_
 """
-
-
-def write_if_changed(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists() or path.read_text() != text:
-        path.write_text(text)
 
 
 def main(argv: list[str]) -> int:

@@ -42,6 +42,7 @@ from pathlib import Path
 
 import canopen
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable
+from generated_file import write_if_changed
 
 # CiA 301 data type -> (C++ type, size, struct format, enum name).
 TYPES = {
@@ -526,12 +527,6 @@ const ::cdra::canopen::OdTable kTable = {{
 
 }}  // namespace {namespace}
 """
-
-
-def write_if_changed(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists() or path.read_text() != text:
-        path.write_text(text)
 
 
 def main(argv: list[str]) -> int:
