@@ -21,6 +21,9 @@ target_compile_options(cdra-sim PRIVATE ${CDRA_SIM_WARNINGS})
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
+  # The in-memory CAN port, storage and e-stop the tests drive the
+  # simulation over.
+  include(${PROJECT_SOURCE_DIR}/tests/firmware/testing/cdra_test_hal.cmake)
   file(GLOB CDRA_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cc)
   foreach(src ${CDRA_SIM_TESTS})
     get_filename_component(name ${src} NAME_WE)
@@ -29,7 +32,8 @@ if(BUILD_TESTING)
     target_compile_options(${target} PRIVATE ${CDRA_SIM_WARNINGS})
     target_compile_definitions(${target} PRIVATE
       CDRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(${target} PRIVATE cdra_sim_board GTest::gtest_main)
+    target_link_libraries(${target} PRIVATE cdra_sim_board cdra_test_hal
+                          GTest::gtest_main)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
   endforeach()
 

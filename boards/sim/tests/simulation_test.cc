@@ -1,63 +1,32 @@
-// The real firmware on the plant, closed loop, over an in-memory bus: the
-// CANopen frames a host would send (NMT, SDO), and what the module does
-// with them: boot-up and heartbeats, enabling (the cables pre-tensioned),
-// a joint move the true platform follows, the e-stop, and parameters
-// surviving a power cycle in the storage.
+// The real firmware on the plant, closed loop, over an in-memory bus (the
+// shared test doubles, fake_hal.h): the CANopen frames a host would send
+// (NMT, SDO), and what the module does with them: boot-up and heartbeats,
+// enabling (the cables pre-tensioned), a joint move the true platform
+// follows, the e-stop, and parameters surviving a power cycle in storage.
 #include "simulation.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
-#include <deque>
 #include <utility>
 #include <vector>
 
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/core/lie.h"
 #include "cdra/generated/prototype_arm.h"
+#include "fake_hal.h"
 
 namespace cdra::sim {
 namespace {
 
-class MemoryPort : public hal::CanPort {
- public:
-  bool Send(const hal::CanFrame& frame) override {
-    sent.push_back(frame);
-    return true;
-  }
-  bool Receive(hal::CanFrame* frame) override {
-    if (inbox.empty()) return false;
-    *frame = inbox.front();
-    inbox.pop_front();
-    return true;
-  }
-  std::deque<hal::CanFrame> inbox;
-  std::vector<hal::CanFrame> sent;
-};
+using testing::FakeCanPort;
+using testing::FakeEStop;
+using testing::FakeStorage;
 
-class MemoryStorage : public hal::Storage {
- public:
-  size_t Size() const override { return bytes.size(); }
-  bool Read(size_t offset, void* data, size_t size) const override {
-    if (offset + size > bytes.size()) return false;
-    std::memcpy(data, bytes.data() + offset, size);
-    return true;
-  }
-  bool Write(size_t offset, const void* data, size_t size) override {
-    if (offset + size > bytes.size()) return false;
-    std::memcpy(bytes.data() + offset, data, size);
-    return true;
-  }
-  std::vector<uint8_t> bytes = std::vector<uint8_t>(4096, 0xFF);
-};
-
-class SwitchEStop : public hal::EStop {
- public:
-  bool Asserted() const override { return pressed; }
-  bool pressed = false;
-};
+constexpr size_t kStorageBytes = 4096;
 
 hal::CanFrame Frame(uint32_t id, std::vector<uint8_t> data) {
   hal::CanFrame f;
@@ -70,11 +39,11 @@ hal::CanFrame Frame(uint32_t id, std::vector<uint8_t> data) {
 // One module controller, its plant and a host's view of its bus.
 class Bench {
  public:
-  Bench(int module, MemoryStorage* storage)
+  Bench(int module, FakeStorage* storage)
       : Bench(module, generated::PrototypeArm<double>().module[module],
               storage) {}
   Bench(int module, const core::ModuleGeometry<double>& truth,
-        MemoryStorage* storage)
+        FakeStorage* storage)
       : node_(static_cast<uint8_t>(module + 1)),
         sim_(truth, Params(module), node_, port_, *storage, estop_) {}
 
@@ -91,7 +60,8 @@ class Bench {
   // Frames sent since the last call.
   std::vector<hal::CanFrame> Take() {
     std::vector<hal::CanFrame> out;
-    out.swap(port_.sent);
+    for (const testing::SentFrame& s : port_.sent) out.push_back(s.frame);
+    port_.sent.clear();
     return out;
   }
 
@@ -123,7 +93,7 @@ class Bench {
   }
 
   Simulation& sim() { return sim_; }
-  SwitchEStop& estop() { return estop_; }
+  FakeEStop& estop() { return estop_; }
   uint8_t node() const { return node_; }
 
  private:
@@ -141,8 +111,8 @@ class Bench {
   }
 
   uint8_t node_;
-  MemoryPort port_;
-  SwitchEStop estop_;
+  FakeCanPort port_;
+  FakeEStop estop_;
   Simulation sim_;
 };
 
@@ -157,7 +127,7 @@ void Enable(Bench* b) {
 }
 
 TEST(SimulationTest, BootsWithBootUpThenHeartbeatsOnTheVirtualClock) {
-  MemoryStorage storage;
+  FakeStorage storage(kStorageBytes);
   Bench b(core::kShoulder, &storage);
   b.sim().Start();
   std::vector<hal::CanFrame> boot = b.Take();
@@ -196,7 +166,7 @@ core::JointVector<double> Target(int module) {
 
 TEST_P(ClosedLoopTest, EnablingTensionsTheCablesAndAJointMoveIsFollowed) {
   const int module = GetParam();
-  MemoryStorage storage;
+  FakeStorage storage(kStorageBytes);
   Bench b(module, &storage);
   b.sim().Start();
   b.Run(0.2);
@@ -232,14 +202,14 @@ TEST_P(ClosedLoopTest, EnablingTensionsTheCablesAndAJointMoveIsFollowed) {
 }
 
 TEST_P(ClosedLoopTest, TheEStopFaultsTheModuleAndRemovesDrivePower) {
-  MemoryStorage storage;
+  FakeStorage storage(kStorageBytes);
   Bench b(GetParam(), &storage);
   b.sim().Start();
   b.Nmt(0x01);
   Enable(&b);
   b.Run(0.3);
   b.Take();
-  b.estop().pressed = true;
+  b.estop().asserted = true;
   b.Run(0.1);
   bool emcy = false;
   for (const hal::CanFrame& f : b.Take()) {
@@ -255,7 +225,7 @@ TEST_P(ClosedLoopTest, TheEStopFaultsTheModuleAndRemovesDrivePower) {
 }
 
 TEST_P(ClosedLoopTest, ReEnablingAfterAnUnpoweredSpellTakesUpTheSlack) {
-  MemoryStorage storage;
+  FakeStorage storage(kStorageBytes);
   Bench b(GetParam(), &storage);
   b.sim().Start();
   b.Nmt(0x01);
@@ -295,7 +265,7 @@ INSTANTIATE_TEST_SUITE_P(Modules, ClosedLoopTest,
 // Moves an elbow whose plant has geometry `truth` to alpha = 0.6 rad; returns
 // the angle the firmware reports (0x2202 sub 1, 1e-4 rad) and the true one.
 std::pair<double, double> MoveElbow(const core::ModuleGeometry<double>& truth) {
-  MemoryStorage storage;
+  FakeStorage storage(kStorageBytes);
   Bench b(core::kElbow, truth, &storage);
   b.sim().Start();
   b.Nmt(0x01);
@@ -326,7 +296,7 @@ TEST(SimulationTest, ThePlantFollowsItsTrueGeometryNotTheFirmwares) {
 }
 
 TEST(SimulationTest, StoredParametersSurviveAPowerCycle) {
-  MemoryStorage storage;
+  FakeStorage storage(kStorageBytes);
   {
     Bench b(core::kElbow, &storage);
     b.sim().Start();

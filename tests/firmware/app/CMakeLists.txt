@@ -1,6 +1,8 @@
 # GoogleTest suites for the module-controller application: one executable
-# per *_test.cc, each linked with the in-memory HAL doubles (fake_hal.h).
+# per *_test.cc, each linked with the in-memory HAL doubles of
+# tests/firmware/testing.
 find_package(GTest REQUIRED)
+include(${PROJECT_SOURCE_DIR}/tests/firmware/testing/cdra_test_hal.cmake)
 
 # The protocol frame vectors the application decides, as replay steps for
 # app_vectors_test (app_vectors.py says which and how).
@@ -32,7 +34,8 @@ foreach(src ${CDRA_APP_TESTS})
     CDRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CDRA_APP_VECTOR_STEPS="${CDRA_APP_VECTOR_STEPS}")
   add_dependencies(${target} cdra_app_vector_steps)
-  target_link_libraries(${target} PRIVATE cdra_app GTest::gtest_main)
+  target_link_libraries(${target} PRIVATE cdra_app cdra_test_hal
+                        GTest::gtest_main)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
 endforeach()
 

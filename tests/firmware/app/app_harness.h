@@ -1,11 +1,13 @@
-// The whole application on in-memory HAL doubles, driven over its CAN port
-// as a host would: SDO reads and writes, NMT, SYNC, RPDOs, heartbeats. The
-// board is "ideal" (the encoders stay where the test puts them; each tension
+// The whole application on the shared in-memory HAL doubles
+// (tests/firmware/testing/fake_hal.h), driven over its CAN port as a host
+// would: SDO reads and writes, NMT, SYNC, RPDOs, heartbeats. The board is
+// "ideal" (the encoders stay where the test puts them; each tension
 // sensor reads what its motor holds), or a CablePlant closes the loop.
 #ifndef CDRA_TESTS_FIRMWARE_APP_APP_HARNESS_H_
 #define CDRA_TESTS_FIRMWARE_APP_APP_HARNESS_H_
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -14,53 +16,11 @@
 #include <gtest/gtest.h>
 
 #include "cable_plant.h"
+#include "can_hex.h"
 #include "cdra/app/app.h"
 #include "fake_hal.h"
 
 namespace cdra::testing {
-
-struct Sent {
-  hal::CanFrame frame;
-  uint64_t at_us;
-};
-
-class RecordingCanPort : public hal::CanPort {
- public:
-  explicit RecordingCanPort(const FakeClock& clock) : clock_(clock) {}
-  bool Send(const hal::CanFrame& frame) override {
-    sent.push_back({frame, clock_.NowMicros()});
-    return true;
-  }
-  bool Receive(hal::CanFrame* frame) override {
-    if (inbox.empty()) return false;
-    *frame = inbox.front();
-    inbox.pop_front();
-    return true;
-  }
-  std::deque<hal::CanFrame> inbox;
-  std::vector<Sent> sent;
-
- private:
-  const FakeClock& clock_;
-};
-
-inline std::vector<uint8_t> Bytes(const std::string& hex) {
-  std::vector<uint8_t> out;
-  for (size_t i = 0; i + 1 < hex.size(); i += 2) {
-    out.push_back(static_cast<uint8_t>(std::stoul(hex.substr(i, 2), nullptr, 16)));
-  }
-  return out;
-}
-
-inline std::string Hex(const hal::CanFrame& f) {
-  std::string out;
-  char buf[3];
-  for (int i = 0; i < f.dlc; ++i) {
-    std::snprintf(buf, sizeof(buf), "%02X", f.data[i]);
-    out += buf;
-  }
-  return out;
-}
 
 class AppHarness {
  public:
@@ -68,11 +28,10 @@ class AppHarness {
 
   explicit AppHarness(uint8_t node_id = 1, size_t storage_bytes = 2048)
       : node_id_(node_id),
+        clock(1'000'000),
         can(clock),
         storage(storage_bytes),
-        board{can, clock, encoders, motors, sensors, storage, estop} {
-    clock.now_us = 1000000;
-  }
+        board{can, clock, encoders, motors, sensors, storage, estop} {}
 
   // Power on (again): a fresh App over the same board and storage.
   void PowerOn() {
@@ -102,12 +61,7 @@ class AppHarness {
   }
 
   void Receive(uint32_t id, const std::string& hex) {
-    hal::CanFrame f;
-    f.id = id;
-    const std::vector<uint8_t> b = Bytes(hex);
-    f.dlc = static_cast<uint8_t>(b.size());
-    std::memcpy(f.data, b.data(), b.size());
-    can.inbox.push_back(f);
+    can.inbox.push_back(HexFrame(id, hex));
   }
   void Nmt(uint8_t command) {
     char hex[8];
@@ -164,8 +118,8 @@ class AppHarness {
   }
 
   // Frames the node sent with this id since `from`.
-  std::vector<Sent> SentWithId(uint32_t id, size_t from = 0) const {
-    std::vector<Sent> out;
+  std::vector<SentFrame> SentWithId(uint32_t id, size_t from = 0) const {
+    std::vector<SentFrame> out;
     for (size_t i = from; i < can.sent.size(); ++i) {
       if (can.sent[i].frame.id == id) out.push_back(can.sent[i]);
     }
@@ -174,7 +128,7 @@ class AppHarness {
   // EMCY codes sent since `from`.
   std::vector<uint16_t> EmcyCodes(size_t from = 0) const {
     std::vector<uint16_t> out;
-    for (const Sent& s : SentWithId(0x80u + node_id_, from)) {
+    for (const SentFrame& s : SentWithId(0x80u + node_id_, from)) {
       out.push_back(static_cast<uint16_t>(s.frame.data[0] | s.frame.data[1] << 8));
     }
     return out;
@@ -187,7 +141,7 @@ class AppHarness {
 
  public:
   FakeClock clock;
-  RecordingCanPort can;
+  FakeCanPort can;
   FakeEncoders encoders;
   FakeMotors motors;
   FakeTensionSensors sensors;

@@ -178,7 +178,7 @@ TEST(App, TheEStopFaultsUntilReleasedAndReset) {
   h.Run(2);
   EXPECT_FALSE(h.motors.enabled);
   EXPECT_EQ(Masked(h.Statusword()), 0x0208);
-  const std::vector<testing::Sent> emcy = h.SentWithId(0x81, before);
+  const std::vector<testing::SentFrame> emcy = h.SentWithId(0x81, before);
   ASSERT_EQ(emcy.size(), 1u);
   EXPECT_EQ(testing::Hex(emcy[0].frame), "06FF810000000000");  // errors.yaml
   // A reset while the button is still pressed changes nothing.
@@ -309,7 +309,7 @@ TEST(App, OutOfLimitSetpointsAreRejectedWithAnEmcy) {
   const size_t before = h.can.sent.size();
   EXPECT_EQ(h.Set<int16_t>(0x2100, 1, 25000), 0u);  // 2.5 rad > 2.443
   h.Run(2);
-  const std::vector<testing::Sent> emcy = h.SentWithId(0x82, before);
+  const std::vector<testing::SentFrame> emcy = h.SentWithId(0x82, before);
   ASSERT_EQ(emcy.size(), 1u);
   float value;
   std::memcpy(&value, emcy[0].frame.data + 4, 4);
@@ -365,7 +365,7 @@ TEST(App, JointSetpointsOverThePdosMoveTheModule) {
     h.Run(4);
   }
   EXPECT_EQ(h.app->drive().latched(), 0) << FirstFaultCode(h.app->drive().latched());
-  const std::vector<testing::Sent> tpdo = h.SentWithId(0x182);
+  const std::vector<testing::SentFrame> tpdo = h.SentWithId(0x182);
   ASSERT_GT(tpdo.size(), 700u);  // one per SYNC
   const hal::CanFrame& last = tpdo.back().frame;
   EXPECT_EQ((last.data[0] | last.data[1] << 8) & 0x027F, 0x0237);

@@ -2,7 +2,6 @@
 // (protocol/vectors, converted by app_vectors.py) against the whole
 // application: the CiA 402 drive over SDO, capture-on-SYNC, the SDO aborts
 // of the application's vetoes and the safe state on heartbeat loss.
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -11,37 +10,15 @@
 
 #include "app_harness.h"
 #include "cdra/app/drive_state_machine.h"
+#include "vector_steps.h"
 
 namespace cdra::app {
 namespace {
 
 using testing::AppHarness;
-
-struct Vector {
-  std::string name;
-  int node = 1;
-  std::vector<std::string> steps;
-};
-
-void PrintTo(const Vector& v, std::ostream* os) { *os << v.name; }
-
-std::vector<Vector> LoadVectors() {
-  std::vector<Vector> out;
-  std::ifstream in(CDRA_APP_VECTOR_STEPS);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string op;
-    words >> op;
-    if (op == "vector") {
-      out.emplace_back();
-      words >> out.back().name >> out.back().node;
-    } else if (op != "end" && !out.empty()) {
-      out.back().steps.push_back(line);
-    }
-  }
-  return out;
-}
+using testing::ExpectStep;
+using testing::HostStep;
+using testing::Vector;
 
 DriveState StateNamed(const std::string& s) {
   if (s == "switch_on_disabled") return DriveState::kSwitchOnDisabled;
@@ -87,18 +64,6 @@ void Reach(AppHarness& h, const std::string& state) {
   ASSERT_EQ(h.app->drive().state(), target);
 }
 
-std::string Masked(const std::string& hex, const std::string& mask) {
-  std::string out = hex;
-  for (size_t i = 0; i + 1 < hex.size() && i + 1 < mask.size(); i += 2) {
-    const unsigned v = std::stoul(hex.substr(i, 2), nullptr, 16) &
-                       std::stoul(mask.substr(i, 2), nullptr, 16);
-    char buf[3];
-    std::snprintf(buf, sizeof(buf), "%02X", v);
-    out.replace(i, 2, buf);
-  }
-  return out;
-}
-
 class AppVectors : public ::testing::TestWithParam<Vector> {};
 
 TEST_P(AppVectors, Replay) {
@@ -137,42 +102,29 @@ TEST_P(AppVectors, Replay) {
       h.Run(2);
     } else if (op == "host") {
       start();
-      std::string id, data;
-      w >> id >> data;
-      h.Receive(std::stoul(id, nullptr, 16), data == "-" ? "" : data);
+      const HostStep host = testing::ParseHost(w);
+      h.Receive(host.id, host.data);
       last_us = h.clock.now_us;
       h.Run(1);
     } else if (op == "expect") {
       start();
-      std::string id_hex, data, mask;
-      int after = -1, within = -1;
-      w >> id_hex >> data >> after >> within >> mask;
-      const uint32_t id = std::stoul(id_hex, nullptr, 16);
+      const ExpectStep e = testing::ParseExpect(w);
       const uint64_t deadline =
-          last_us + 1000ull * static_cast<uint64_t>(within >= 0 ? within + 2 : 100);
-      bool found = false;
-      while (!found) {
-        for (; frame < h.can.sent.size(); ++frame) {
-          if (h.can.sent[frame].frame.id == id) {
-            found = true;
-            break;
-          }
-        }
-        if (found || h.clock.now_us > deadline) break;
+          last_us + 1000ull * static_cast<uint64_t>(
+                                  e.within_ms >= 0 ? e.within_ms + 2 : 100);
+      const testing::SentFrame* s = nullptr;
+      while ((s = testing::NextWithId(h.can.sent, e.id, &frame)) == nullptr &&
+             h.clock.now_us <= deadline) {
         h.Run(1);
       }
-      ASSERT_TRUE(found) << v.name << ": no frame " << id_hex << " (" << step << ")";
-      const testing::Sent& s = h.can.sent[frame++];
-      if (data != "*") {
-        const std::string got = testing::Hex(s.frame);
-        EXPECT_EQ(mask.empty() ? got : Masked(got, mask),
-                  mask.empty() ? data : Masked(data, mask))
+      ASSERT_NE(s, nullptr) << v.name << ": no frame (" << step << ")";
+      EXPECT_TRUE(testing::Matches(e, s->frame))
+          << v.name << ": " << step << " carried " << testing::Hex(s->frame);
+      if (e.after_ms >= 0) {
+        EXPECT_GE(s->at_us - last_us + 1000, 1000ull * e.after_ms)
             << v.name << ": " << step;
       }
-      if (after >= 0) {
-        EXPECT_GE(s.at_us - last_us + 1000, 1000ull * after) << v.name << ": " << step;
-      }
-      last_us = s.at_us;
+      last_us = s->at_us;
     } else if (op == "state") {
       std::string s;
       w >> s;
@@ -184,20 +136,14 @@ TEST_P(AppVectors, Replay) {
   }
 }
 
-std::string Name(const ::testing::TestParamInfo<Vector>& info) {
-  std::string n = info.param.name;
-  for (char& c : n) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return n;
-}
-
 INSTANTIATE_TEST_SUITE_P(Protocol, AppVectors,
-                         ::testing::ValuesIn(LoadVectors()), Name);
+                         ::testing::ValuesIn(
+                             testing::LoadVectors(CDRA_APP_VECTOR_STEPS)),
+                         testing::VectorTestName);
 
 // The conversion found what it should: the application's vectors exist.
 TEST(AppVectorsFile, HasTheApplicationsVectors) {
-  const std::vector<Vector> all = LoadVectors();
+  const std::vector<Vector> all = testing::LoadVectors(CDRA_APP_VECTOR_STEPS);
   int drive = 0;
   for (const Vector& v : all) drive += v.name.rfind("drive/", 0) == 0;
   EXPECT_GE(drive, 9);

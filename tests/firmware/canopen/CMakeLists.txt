@@ -1,6 +1,8 @@
 # GoogleTest suites for the CANopen slave (firmware/canopen): one executable
-# per *_test.cc, each driving Nodes over the in-memory HAL of node_harness.h.
+# per *_test.cc, each driving Nodes over the in-memory HAL of
+# tests/firmware/testing (node_harness.h).
 find_package(GTest REQUIRED)
+include(${PROJECT_SOURCE_DIR}/tests/firmware/testing/cdra_test_hal.cmake)
 set(CDRA_OD_GENERATOR ${PROJECT_SOURCE_DIR}/protocol/tools/gen_od_cpp.py)
 
 # A second dictionary, from test.eds, for what protocol/cdra.eds does not
@@ -15,6 +17,7 @@ add_custom_command(
           ${CMAKE_CURRENT_SOURCE_DIR}/test.eds ${TEST_OD_DIR} test_od
           cdra::canopen::test_od
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test.eds ${CDRA_OD_GENERATOR}
+          ${PROJECT_SOURCE_DIR}/protocol/tools/generated_file.py
   COMMENT "Generating the unit-test object dictionary")
 add_library(cdra_canopen_test_od STATIC ${TEST_OD_SOURCES})
 target_include_directories(cdra_canopen_test_od PUBLIC ${TEST_OD_DIR})
@@ -42,7 +45,7 @@ foreach(src ${CDRA_CANOPEN_TESTS})
   add_executable(${target} ${src})
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(${target} PRIVATE cdra_canopen cdra_canopen_test_od
-                        GTest::gtest_main)
+                        cdra_test_hal GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
     CDRA_VECTOR_STEPS="${CDRA_VECTOR_STEPS}")
   add_dependencies(${target} cdra_canopen_vector_steps)

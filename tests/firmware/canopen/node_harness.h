@@ -1,56 +1,26 @@
-// Test doubles for the HAL boundary (an in-memory CAN port, a settable
-// clock, an in-memory parameter store) and a harness that drives one Node
-// over them with frames written as hex, as on the wire.
+// A harness that drives one Node over the shared in-memory HAL
+// (tests/firmware/testing/fake_hal.h) with frames written as hex, as on the
+// wire, and the doubles of the Node's own interfaces: an in-memory
+// parameter store and a listener that records every hook.
 #ifndef CDRA_TESTS_FIRMWARE_CANOPEN_NODE_HARNESS_H_
 #define CDRA_TESTS_FIRMWARE_CANOPEN_NODE_HARNESS_H_
 
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
-#include <deque>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "can_hex.h"
 #include "cdra/canopen/node.h"
 #include "cdra/hal/hal.h"
+#include "fake_hal.h"
 
-namespace cdra::canopen::testing {
+namespace cdra::testing {
 
-class FakeClock : public hal::Clock {
- public:
-  uint64_t NowMicros() const override { return now_us; }
-  uint64_t now_us = 1'000'000;
-};
-
-struct SentFrame {
-  hal::CanFrame frame;
-  uint64_t at_us;
-};
-
-class FakeCanPort : public hal::CanPort {
- public:
-  explicit FakeCanPort(const FakeClock& clock) : clock_(clock) {}
-  bool Send(const hal::CanFrame& frame) override {
-    sent.push_back({frame, clock_.NowMicros()});
-    return true;
-  }
-  bool Receive(hal::CanFrame* frame) override {
-    if (received.empty()) return false;
-    *frame = received.front();
-    received.pop_front();
-    return true;
-  }
-  std::deque<hal::CanFrame> received;  // host -> node, not yet polled
-  std::vector<SentFrame> sent;         // node -> host
-
- private:
-  const FakeClock& clock_;
-};
-
-class MemoryPersistence : public ParameterPersistence {
+class MemoryPersistence : public canopen::ParameterPersistence {
  public:
   bool Save(const uint8_t* image, size_t size) override {
     ++saves;
@@ -69,8 +39,12 @@ class MemoryPersistence : public ParameterPersistence {
 };
 
 // Records every hook; can refuse downloads to one object.
-class RecordingListener : public NodeListener {
+class RecordingListener : public canopen::NodeListener {
  public:
+  using NmtState = canopen::NmtState;
+  using ResetKind = canopen::ResetKind;
+  using SdoAbort = canopen::SdoAbort;
+
   void OnStateChange(NmtState from, NmtState to) override {
     states.emplace_back(from, to);
   }
@@ -81,10 +55,11 @@ class RecordingListener : public NodeListener {
   void OnHeartbeatResumed(uint8_t node_id) override {
     resumed.push_back(node_id);
   }
-  SdoAbort OnSdoWrite(const OdEntry& entry, const uint8_t*, size_t) override {
+  SdoAbort OnSdoWrite(const canopen::OdEntry& entry, const uint8_t*,
+                      size_t) override {
     return entry.index == veto_index ? veto : SdoAbort::kNone;
   }
-  void OnObjectWritten(const OdEntry& entry) override {
+  void OnObjectWritten(const canopen::OdEntry& entry) override {
     written.emplace_back(entry.index, entry.subindex);
   }
 
@@ -99,34 +74,16 @@ class RecordingListener : public NodeListener {
   SdoAbort veto = SdoAbort::kNone;
 };
 
-inline std::vector<uint8_t> Bytes(const std::string& hex) {
-  std::vector<uint8_t> out;
-  for (size_t i = 0; i + 1 < hex.size(); i += 2) {
-    unsigned byte = 0;
-    std::sscanf(hex.c_str() + i, "%2x", &byte);
-    out.push_back(static_cast<uint8_t>(byte));
-  }
-  return out;
-}
-
-inline std::string Hex(const uint8_t* data, size_t n) {
-  std::string out;
-  char buf[3];
-  for (size_t i = 0; i < n; ++i) {
-    std::snprintf(buf, sizeof(buf), "%02X", data[i]);
-    out += buf;
-  }
-  return out;
-}
-
-inline std::string Hex(const hal::CanFrame& f) { return Hex(f.data, f.dlc); }
+// Where the harness's clock starts (1 s, not 0).
+constexpr uint64_t kNodeStartMicros = 1'000'000;
 
 // One Node over a dictionary of type D (a generated Dictionary class).
 template <typename D>
 class NodeHarness {
  public:
   explicit NodeHarness(uint8_t node_id = 1)
-      : port(clock),
+      : clock(kNodeStartMicros),
+        port(clock),
         node(port, clock, node_id, dict.od(), &listener, &store) {}
 
   // Start, then clear the boot-up traffic.
@@ -134,10 +91,10 @@ class NodeHarness {
     node.Start();
     port.sent.clear();
   }
-  void BootInto(NmtState state) {
+  void BootInto(canopen::NmtState state) {
     Boot();
-    if (state == NmtState::kOperational) Nmt(0x01);
-    if (state == NmtState::kStopped) Nmt(0x02);
+    if (state == canopen::NmtState::kOperational) Nmt(0x01);
+    if (state == canopen::NmtState::kStopped) Nmt(0x02);
     port.sent.clear();
   }
   void Nmt(uint8_t command, uint8_t target = 0) {
@@ -146,18 +103,13 @@ class NodeHarness {
 
   // A host frame, handled at once.
   void Receive(uint32_t id, const std::string& hex) {
-    hal::CanFrame f;
-    f.id = id;
-    const std::vector<uint8_t> b = Bytes(hex);
-    f.dlc = static_cast<uint8_t>(b.size());
-    std::memcpy(f.data, b.data(), b.size());
-    port.received.push_back(f);
+    port.inbox.push_back(HexFrame(id, hex));
     node.Poll();
   }
   // Moves time on in 1 ms steps, polling at each.
   void Advance(uint32_t ms) {
     for (uint32_t i = 0; i < ms; ++i) {
-      clock.now_us += 1000;
+      clock.Advance(1000);
       node.Poll();
     }
   }
@@ -191,7 +143,7 @@ class NodeHarness {
   FakeCanPort port;
   MemoryPersistence store;
   RecordingListener listener;
-  Node node;
+  canopen::Node node;
 };
 
 // Expedited SDO requests, as hex, for the common cases.
@@ -226,6 +178,6 @@ inline std::string DownloadResponse(uint16_t index, uint8_t sub) {
   return Hex(r, 8);
 }
 
-}  // namespace cdra::canopen::testing
+}  // namespace cdra::testing
 
 #endif  // CDRA_TESTS_FIRMWARE_CANOPEN_NODE_HARNESS_H_

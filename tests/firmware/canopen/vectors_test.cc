@@ -4,60 +4,23 @@
 // within the vector's time windows.
 #include <gtest/gtest.h>
 
-#include <cctype>
-#include <fstream>
-#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cdra/canopen/generated/cdra_od.h"
 #include "node_harness.h"
+#include "vector_steps.h"
 
 namespace cdra::canopen {
 namespace {
 
 using testing::Bytes;
+using testing::ExpectStep;
 using testing::Hex;
+using testing::HostStep;
 using testing::NodeHarness;
-
-struct Vector {
-  std::string name;
-  int node = 1;
-  std::string nmt;
-  std::vector<std::string> steps;
-  std::string skip;
-};
-
-void PrintTo(const Vector& v, std::ostream* os) { *os << v.name; }
-
-std::vector<Vector> LoadVectors() {
-  std::vector<Vector> out;
-  std::ifstream in(CDRA_VECTOR_STEPS);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string op;
-    words >> op;
-    if (op == "vector") {
-      out.emplace_back();
-      words >> out.back().name >> out.back().node >> out.back().nmt;
-    } else if (op == "skip") {
-      std::getline(words, out.back().skip);
-    } else if (op != "end" && !out.empty()) {
-      out.back().steps.push_back(line);
-    }
-  }
-  return out;
-}
-
-std::string TestName(const ::testing::TestParamInfo<Vector>& info) {
-  std::string name = info.param.name;
-  for (char& c : name) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return name;
-}
+using testing::Vector;
 
 constexpr uint32_t kDefaultWaitMs = 3000;  // no "within": any time, up to this
 
@@ -66,16 +29,17 @@ class Replay {
   explicit Replay(const Vector& v) : v_(v), h_(static_cast<uint8_t>(v.node)) {}
 
   void Run() {
-    if (v_.nmt == "boot_up") {
+    const std::string& nmt = v_.given;  // vectors_to_steps.py puts it there
+    if (nmt == "boot_up") {
       h_.node.Start();  // the vector starts with the boot-up message
-    } else if (v_.nmt == "pre_operational") {
+    } else if (nmt == "pre_operational") {
       h_.BootInto(NmtState::kPreOperational);
-    } else if (v_.nmt == "operational") {
+    } else if (nmt == "operational") {
       h_.BootInto(NmtState::kOperational);
-    } else if (v_.nmt == "stopped") {
+    } else if (nmt == "stopped") {
       h_.BootInto(NmtState::kStopped);
     } else {
-      FAIL() << "unknown given state " << v_.nmt;
+      FAIL() << "unknown given state " << nmt;
     }
     last_us_ = h_.clock.now_us;
     for (const std::string& step : v_.steps) {
@@ -104,17 +68,11 @@ class Replay {
         EXPECT_EQ(Hex(h_.node.od().Data(*e), e->size), hex);
       }
     } else if (op == "host") {
-      unsigned id = 0;
-      std::string hex;
-      w >> std::hex >> id >> hex;
-      h_.Receive(id, hex == "-" ? "" : hex);
+      const HostStep host = testing::ParseHost(w);
+      h_.Receive(host.id, host.data);
       last_us_ = h_.clock.now_us;
     } else if (op == "expect") {
-      unsigned id = 0;
-      std::string hex;
-      int after = -1, within = -1;
-      w >> std::hex >> id >> hex >> std::dec >> after >> within;
-      Expect(id, hex, after, within);
+      Expect(testing::ParseExpect(w));
     } else if (op == "raise") {
       unsigned code = 0, bits = 0, item = 0;
       uint32_t value = 0;
@@ -143,28 +101,28 @@ class Replay {
     }
   }
 
-  // The next frame with this id must carry this data; frames with other ids
-  // (heartbeats, other PDOs) may come between.
-  void Expect(unsigned id, const std::string& hex, int after, int within) {
-    const uint32_t wait_ms = within >= 0 ? static_cast<uint32_t>(within)
-                                         : kDefaultWaitMs;
+  // The next frame with this id must carry this data, within the step's
+  // window (whole ms after the previous frame); frames with other ids may
+  // come between.
+  void Expect(const ExpectStep& e) {
+    const uint32_t wait_ms = e.within_ms >= 0
+                                 ? static_cast<uint32_t>(e.within_ms)
+                                 : kDefaultWaitMs;
     for (uint32_t waited = 0;; ++waited) {
-      for (; seen_ < h_.port.sent.size(); ++seen_) {
-        const testing::SentFrame& s = h_.port.sent[seen_];
-        if (s.frame.id != id) continue;
-        ASSERT_TRUE(hex == "*" || Hex(s.frame) == (hex == "-" ? "" : hex))
-            << "frame " << std::hex << id << " carried " << Hex(s.frame);
+      if (const testing::SentFrame* s =
+              testing::NextWithId(h_.port.sent, e.id, &seen_)) {
+        ASSERT_TRUE(testing::Matches(e, s->frame))
+            << "frame " << std::hex << e.id << " carried " << Hex(s->frame);
         const int64_t elapsed_ms =
-            static_cast<int64_t>(s.at_us - last_us_) / 1000;
-        EXPECT_GE(elapsed_ms, after) << "too early";
-        if (within >= 0) {
-          EXPECT_LE(elapsed_ms, within) << "too late";
+            static_cast<int64_t>(s->at_us - last_us_) / 1000;
+        EXPECT_GE(elapsed_ms, e.after_ms) << "too early";
+        if (e.within_ms >= 0) {
+          EXPECT_LE(elapsed_ms, e.within_ms) << "too late";
         }
-        last_us_ = s.at_us;
-        ++seen_;
+        last_us_ = s->at_us;
         return;
       }
-      ASSERT_LT(waited, wait_ms) << "no frame " << std::hex << id;
+      ASSERT_LT(waited, wait_ms) << "no frame " << std::hex << e.id;
       h_.Advance(1);
     }
   }
@@ -179,16 +137,18 @@ class VectorTest : public ::testing::TestWithParam<Vector> {};
 
 TEST_P(VectorTest, Replays) {
   const Vector& v = GetParam();
-  if (!v.skip.empty()) GTEST_SKIP() << "application behaviour:" << v.skip;
+  if (!v.skip.empty()) GTEST_SKIP() << "application behaviour: " << v.skip;
   Replay(v).Run();
 }
 
 INSTANTIATE_TEST_SUITE_P(Protocol, VectorTest,
-                         ::testing::ValuesIn(LoadVectors()), TestName);
+                         ::testing::ValuesIn(
+                             testing::LoadVectors(CDRA_VECTOR_STEPS)),
+                         testing::VectorTestName);
 
 TEST(VectorFile, HasEveryService) {
   // A guard against an empty or unreadable conversion.
-  const std::vector<Vector> vectors = LoadVectors();
+  const std::vector<Vector> vectors = testing::LoadVectors(CDRA_VECTOR_STEPS);
   ASSERT_GT(vectors.size(), 50u);
   int replayed = 0;
   for (const Vector& v : vectors) replayed += v.skip.empty() ? 1 : 0;
