@@ -7,28 +7,21 @@ firmware keeps its nominal parameters. Usage:
     arm_to_truth.py [ARM_FILE] [-o OUT]
 
 ARM_FILE defaults to the thesis prototype (host/cdra/data/prototype_arm.yaml); the output goes to
-stdout unless -o is given. The arm file is read and validated by host/cdra/arm_file.py.
+stdout unless -o is given. The arm file is read and validated by host/cdra/arm_file.py, loaded
+without the cdra package (tools/arm_file_loader.py).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import sys
 from pathlib import Path
 
-HOST = Path(__file__).resolve().parents[2] / "host"
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
+
+from arm_file_loader import load_arm_file_module
+
 FORMAT = "cdra-sim-truth/1"
-
-
-def load_arm_file_module():
-    # cdra/arm_file.py on its own (as tools/gen_arm_header.py does): the cdra package needs its
-    # compiled extension, which a sim user may not have built.
-    spec = importlib.util.spec_from_file_location("cdra_arm_file", HOST / "cdra" / "arm_file.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["cdra_arm_file"] = module  # dataclasses look the module up
-    spec.loader.exec_module(module)
-    return module
 
 
 def truth_text(arm) -> str:

@@ -28,6 +28,7 @@ import json
 import struct
 import sys
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 OUT_DIR = Path(__file__).resolve().parent.parent / "vectors"
@@ -109,6 +110,14 @@ def down_ok(node: int, index: int, sub: int) -> dict:
     return sdo_resp(node, bytes([DOWN_INIT_RESP]) + mux(index, sub) + bytes(4))
 
 
+def exp_upload(node: int, index: int, sub: int, payload: bytes) -> list[dict]:
+    return [up_init(node, index, sub), exp_up_resp(node, index, sub, payload)]
+
+
+def exp_download(node: int, index: int, sub: int, payload: bytes) -> list[dict]:
+    return [exp_down(node, index, sub, payload), down_ok(node, index, sub)]
+
+
 def abort(direction: str, node: int, index: int, sub: int, code: int) -> dict:
     cob = 0x600 + node if direction == H2N else 0x580 + node
     return frame(direction, cob, bytes([ABORT]) + mux(index, sub) + struct.pack("<I", code))
@@ -143,55 +152,80 @@ def seg_download(node: int, index: int, sub: int, payload: bytes) -> list[dict]:
     return frames
 
 
-def u8(v: int) -> bytes:
-    return struct.pack("<B", v)
+UPLOAD, DOWNLOAD = "sdo_upload", "sdo_download"
+# (service, transfer) -> the frames of a transfer that succeeds.
+TRANSFERS: dict[tuple[str, str], Callable[[int, int, int, bytes], list[dict]]] = {
+    (UPLOAD, "expedited"): exp_upload,
+    (UPLOAD, "segmented"): seg_upload,
+    (DOWNLOAD, "expedited"): exp_download,
+    (DOWNLOAD, "segmented"): seg_download,
+}
 
 
-def i8(v: int) -> bytes:
-    return struct.pack("<b", v)
+def transfer_of(payload: bytes) -> str:
+    """Expedited where the payload fits the initiation frame (CiA 301: up to 4 bytes)."""
+    return "expedited" if len(payload) <= 4 else "segmented"
 
 
-def u16(v: int) -> bytes:
-    return struct.pack("<H", v)
-
-
-def i16(v: int) -> bytes:
-    return struct.pack("<h", v)
-
-
-def u32(v: int) -> bytes:
-    return struct.pack("<I", v)
-
-
-def f32(v: float) -> bytes:
-    return struct.pack("<f", v)
+# Little-endian packers of the CiA 301 basic types.
+u8, i8, u16, i16, u32, f32 = (struct.Struct("<" + code).pack for code in "BbHhIf")
 
 
 def hx(v: int, width: int = 4) -> str:
     return f"0x{v:0{width}X}"
 
 
-def sdo_up(index: int, sub: int, value: object, transfer: str, **extra: object) -> dict:
-    return {"service": "sdo_upload", "index": hx(index), "subindex": sub, "transfer": transfer, "value": value} | extra
+def sdo_meaning(service: str, index: int, sub: int, value: object, transfer: str, **extra: object) -> dict:
+    return {"service": service, "index": hx(index), "subindex": sub, "transfer": transfer, "value": value} | extra
 
 
-def sdo_down(index: int, sub: int, value: object, transfer: str, **extra: object) -> dict:
-    return {
-        "service": "sdo_download",
-        "index": hx(index),
-        "subindex": sub,
-        "transfer": transfer,
-        "value": value,
-    } | extra
+def abort_meaning(service: str, index: int, sub: int, code: int, name: str, **extra: object) -> dict:
+    return {"service": service, "index": hx(index), "subindex": sub, "abort": hx(code, 8), "abort_name": name} | extra
 
 
 # ---------------------------------------------------------------------- NMT
+NMT_COMMAND = {
+    "start": 0x01,
+    "stop": 0x02,
+    "enter_pre_operational": 0x80,
+    "reset_node": 0x81,
+    "reset_communication": 0x82,
+}
+NMT_STATE = {"boot_up": 0x00, "stopped": 0x04, "operational": 0x05, "pre_operational": 0x7F}  # in the heartbeat
+
+# What a reset reloads; a reset node then says boot-up before its first heartbeat.
+RESET_EFFECT = {
+    "reset_node": "application and communication parameters reloaded from storage",
+    "reset_communication": "communication parameters reloaded from storage",
+}
+# Commands node 1 obeys: (case, command, target, state before, state after).
+NMT_COMMANDS = [
+    ("start-node", "start", 1, "pre_operational", "operational"),
+    ("start-all", "start", 0, "pre_operational", "operational"),
+    ("stop", "stop", 1, "operational", "stopped"),
+    ("enter-pre-operational", "enter_pre_operational", 1, "operational", "pre_operational"),
+    ("reset-node", "reset_node", 1, "operational", "pre_operational"),
+    ("reset-communication", "reset_communication", 1, "operational", "pre_operational"),
+    ("other-node", "start", 2, "pre_operational", "pre_operational"),
+]
+
+
 def nmt(cmd: int, target: int) -> dict:
     return frame(H2N, 0x000, bytes([cmd, target]))
 
 
 def hb(node: int, state: int, **timing: int) -> dict:
     return frame(N2H, 0x700 + node, bytes([state]), **timing)
+
+
+def nmt_command_vector(case: str, command: str, target: int, before: str, after: str) -> dict:
+    meaning = {"service": "nmt", "command": command, "target": target, "state_after": after}
+    boot_up = []
+    if command in RESET_EFFECT:
+        meaning["effect"] = RESET_EFFECT[command]
+        boot_up = [hb(1, NMT_STATE["boot_up"])]
+    frames = [nmt(NMT_COMMAND[command], target), *boot_up, hb(1, NMT_STATE[after], within_ms=100)]
+    return vec("nmt/" + case, 1, frames, meaning, {"nmt": before})
 
 
 def nmt_vectors() -> list[dict]:
@@ -204,67 +238,7 @@ def nmt_vectors() -> list[dict]:
             {"service": "boot_up", "state_after": "pre_operational"},
             {"nmt": "boot_up"},
         ),
-        vec(
-            p + "start-node",
-            1,
-            [nmt(0x01, 1), hb(1, 0x05, within_ms=100)],
-            {"service": "nmt", "command": "start", "target": 1, "state_after": "operational"},
-            {"nmt": "pre_operational"},
-        ),
-        vec(
-            p + "start-all",
-            1,
-            [nmt(0x01, 0), hb(1, 0x05, within_ms=100)],
-            {"service": "nmt", "command": "start", "target": 0, "state_after": "operational"},
-            {"nmt": "pre_operational"},
-        ),
-        vec(
-            p + "stop",
-            1,
-            [nmt(0x02, 1), hb(1, 0x04, within_ms=100)],
-            {"service": "nmt", "command": "stop", "target": 1, "state_after": "stopped"},
-            {"nmt": "operational"},
-        ),
-        vec(
-            p + "enter-pre-operational",
-            1,
-            [nmt(0x80, 1), hb(1, 0x7F, within_ms=100)],
-            {"service": "nmt", "command": "enter_pre_operational", "target": 1, "state_after": "pre_operational"},
-            {"nmt": "operational"},
-        ),
-        vec(
-            p + "reset-node",
-            1,
-            [nmt(0x81, 1), hb(1, 0x00), hb(1, 0x7F, within_ms=100)],
-            {
-                "service": "nmt",
-                "command": "reset_node",
-                "target": 1,
-                "state_after": "pre_operational",
-                "effect": "application and communication parameters reloaded from storage",
-            },
-            {"nmt": "operational"},
-        ),
-        vec(
-            p + "reset-communication",
-            1,
-            [nmt(0x82, 1), hb(1, 0x00), hb(1, 0x7F, within_ms=100)],
-            {
-                "service": "nmt",
-                "command": "reset_communication",
-                "target": 1,
-                "state_after": "pre_operational",
-                "effect": "communication parameters reloaded from storage",
-            },
-            {"nmt": "operational"},
-        ),
-        vec(
-            p + "other-node",
-            1,
-            [nmt(0x01, 2), hb(1, 0x7F, within_ms=100)],
-            {"service": "nmt", "command": "start", "target": 2, "state_after": "pre_operational"},
-            {"nmt": "pre_operational"},
-        ),
+        *(nmt_command_vector(*row) for row in NMT_COMMANDS),
         vec(
             p + "wrong-dlc-ignored",
             1,
@@ -300,7 +274,8 @@ def nmt_vectors() -> list[dict]:
 def heartbeat_vectors() -> list[dict]:
     p = "heartbeat/"
     out = []
-    for node, state, name in ((1, 0x7F, "pre_operational"), (2, 0x05, "operational"), (3, 0x04, "stopped")):
+    for node, name in ((1, "pre_operational"), (2, "operational"), (3, "stopped")):
+        state = NMT_STATE[name]
         out.append(
             vec(
                 f"{p}node{node}-{name.replace('_', '-')}",
@@ -416,243 +391,152 @@ DEVICE_NAME = b"cdra module controller"
 LABEL = b"left shoulder #1"
 
 
+@dataclass(frozen=True)
+class SdoTransfer:
+    """A transfer the server completes: expedited or segmented by the payload's length."""
+
+    case: str
+    service: str  # UPLOAD or DOWNLOAD
+    index: int
+    sub: int
+    payload: bytes  # on the bus
+    value: object  # what the payload means
+    extra: dict = field(default_factory=dict)  # more of the meaning
+    given: dict | None = None
+    node: int = 1
+
+
+SDO_TRANSFERS = [
+    SdoTransfer("expedited-upload-u32", UPLOAD, 0x1000, 0, u32(0), 0),
+    SdoTransfer("expedited-upload-u16", UPLOAD, 0x1017, 0, u16(100), 100),
+    SdoTransfer("expedited-upload-u8", UPLOAD, 0x1001, 0, u8(0), 0),
+    SdoTransfer("expedited-upload-i8", UPLOAD, 0x6060, 0, i8(-1), -1),
+    SdoTransfer("expedited-upload-identity-product", UPLOAD, 0x1018, 2, u32(0x43445241), 0x43445241),
+    SdoTransfer("expedited-upload-real32", UPLOAD, 0x2030, 3, f32(10.0), 10.0),
+    SdoTransfer("expedited-upload-cob-id-nodeid", UPLOAD, 0x1014, 0, u32(0x83), 0x83, node=3),
+    SdoTransfer("expedited-upload-array-sub0", UPLOAD, 0x2200, 0, u8(6), 6),
+    SdoTransfer(
+        "expedited-upload-telemetry",
+        UPLOAD,
+        0x2200,
+        1,
+        u16(16725),
+        16725,
+        extra={"phys": 167.25, "unit": "mm"},
+        given={"telemetry": {"cable_length_mm": [167.25]}},
+    ),
+    SdoTransfer("expedited-download-u16", DOWNLOAD, 0x1017, 0, u16(200), 200),
+    SdoTransfer(
+        "expedited-download-real32", DOWNLOAD, 0x2030, 3, f32(12.5), 12.5, given={"drive": "switch_on_disabled"}
+    ),
+    SdoTransfer("expedited-download-i8", DOWNLOAD, 0x6060, 0, i8(-2), -2),
+    SdoTransfer("expedited-download-u32-consumer", DOWNLOAD, 0x1016, 1, u32(0x007F01F4), 0x007F01F4),
+    SdoTransfer("segmented-upload-device-name", UPLOAD, 0x1008, 0, DEVICE_NAME, DEVICE_NAME.decode()),
+    SdoTransfer("segmented-download-label", DOWNLOAD, 0x2001, 0, LABEL, LABEL.decode()),
+    SdoTransfer("segmented-upload-label", UPLOAD, 0x2001, 0, LABEL, LABEL.decode(), given={"label": LABEL.decode()}),
+    SdoTransfer("store-all", DOWNLOAD, 0x1010, 1, b"save", 0x65766173, extra={"effect": "all parameters stored"}),
+    SdoTransfer(
+        "restore-all", DOWNLOAD, 0x1011, 1, b"load", 0x64616F6C, extra={"effect": "defaults restored at the next reset"}
+    ),
+    SdoTransfer("store-reads-capability", UPLOAD, 0x1010, 1, u32(1), 1),
+]
+
+
+def sdo_transfer_vector(t: SdoTransfer) -> dict:
+    transfer = transfer_of(t.payload)
+    frames = TRANSFERS[t.service, transfer](t.node, t.index, t.sub, t.payload)
+    meaning = sdo_meaning(t.service, t.index, t.sub, t.value, transfer, **t.extra)
+    return vec("sdo/" + t.case, t.node, frames, meaning, t.given)
+
+
 def sdo_vectors() -> list[dict]:
-    p = "sdo/"
+    return [sdo_transfer_vector(t) for t in SDO_TRANSFERS] + sdo_abort_vectors()
+
+
+@dataclass(frozen=True)
+class SdoAbort:
+    """A request of node 1's client the server answers with an abort."""
+
+    case: str
+    index: int
+    sub: int
+    code: int
+    name: str  # of the abort code, as in errors.yaml
+    written: bytes | None = None  # what a download writes (its initiation is the request); None: an upload
+    malformed: bytes | None = None  # the request as sent, where the server cannot parse or serve it
+    given: dict | None = None
+
+
+SDO_ABORTS = [
+    SdoAbort("no-object", 0x2F00, 0, 0x06020000, "no_object"),
+    SdoAbort("no-subindex", 0x1018, 9, 0x06090011, "no_subindex"),
+    SdoAbort("read-only", 0x1000, 0, 0x06010002, "read_only", written=u32(1)),
+    SdoAbort("ro-cob-id", 0x1200, 1, 0x06010002, "read_only", written=u32(0x601)),
+    SdoAbort("length-mismatch", 0x1006, 0, 0x06070010, "length_mismatch", written=u16(2000)),
+    SdoAbort("string-too-long", 0x2001, 0, 0x06070012, "length_too_high", written=b"x" * 17),
+    SdoAbort("value-too-high", 0x6060, 0, 0x06090031, "value_too_high", written=i8(5)),
+    SdoAbort("value-too-low", 0x6060, 0, 0x06090032, "value_too_low", written=i8(-4)),
+    SdoAbort("invalid-value", 0x2000, 1, 0x06090030, "invalid_value", written=u8(2)),
+    SdoAbort("store-signature", 0x1010, 1, 0x08000020, "store_signature", written=u32(0x12345678)),
+    SdoAbort(
+        "device-state",
+        0x2010,
+        1,
+        0x08000022,
+        "device_state",
+        written=f32(1.0),
+        given={"nmt": "operational", "drive": "operation_enabled"},
+    ),
+    SdoAbort(
+        "unknown-command",
+        0x1000,
+        0,
+        0x05040001,
+        "command_specifier",
+        malformed=bytes([0xE0]) + mux(0x1000, 0) + bytes(4),
+    ),
+    SdoAbort(
+        "block-download-not-served",
+        0x2001,
+        0,
+        0x05040001,
+        "command_specifier",
+        malformed=bytes([0xC2]) + mux(0x2001, 0) + u32(16),
+    ),
+    SdoAbort("wrong-dlc", 0x1000, 0, 0x05040001, "command_specifier", malformed=bytes([UP_INIT]) + mux(0x1000, 0)),
+]
+
+
+def sdo_abort_vector(a: SdoAbort) -> dict:
     n = 1
-    out = [
-        vec(
-            p + "expedited-upload-u32",
-            n,
-            [up_init(n, 0x1000, 0), exp_up_resp(n, 0x1000, 0, u32(0))],
-            sdo_up(0x1000, 0, 0, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-u16",
-            n,
-            [up_init(n, 0x1017, 0), exp_up_resp(n, 0x1017, 0, u16(100))],
-            sdo_up(0x1017, 0, 100, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-u8",
-            n,
-            [up_init(n, 0x1001, 0), exp_up_resp(n, 0x1001, 0, u8(0))],
-            sdo_up(0x1001, 0, 0, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-i8",
-            n,
-            [up_init(n, 0x6060, 0), exp_up_resp(n, 0x6060, 0, i8(-1))],
-            sdo_up(0x6060, 0, -1, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-identity-product",
-            n,
-            [up_init(n, 0x1018, 2), exp_up_resp(n, 0x1018, 2, u32(0x43445241))],
-            sdo_up(0x1018, 2, 0x43445241, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-real32",
-            n,
-            [up_init(n, 0x2030, 3), exp_up_resp(n, 0x2030, 3, f32(10.0))],
-            sdo_up(0x2030, 3, 10.0, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-cob-id-nodeid",
-            3,
-            [up_init(3, 0x1014, 0), exp_up_resp(3, 0x1014, 0, u32(0x83))],
-            sdo_up(0x1014, 0, 0x83, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-array-sub0",
-            n,
-            [up_init(n, 0x2200, 0), exp_up_resp(n, 0x2200, 0, u8(6))],
-            sdo_up(0x2200, 0, 6, "expedited"),
-        ),
-        vec(
-            p + "expedited-upload-telemetry",
-            n,
-            [up_init(n, 0x2200, 1), exp_up_resp(n, 0x2200, 1, u16(16725))],
-            sdo_up(0x2200, 1, 16725, "expedited", phys=167.25, unit="mm"),
-            {"telemetry": {"cable_length_mm": [167.25]}},
-        ),
-        vec(
-            p + "expedited-download-u16",
-            n,
-            [exp_down(n, 0x1017, 0, u16(200)), down_ok(n, 0x1017, 0)],
-            sdo_down(0x1017, 0, 200, "expedited"),
-        ),
-        vec(
-            p + "expedited-download-real32",
-            n,
-            [exp_down(n, 0x2030, 3, f32(12.5)), down_ok(n, 0x2030, 3)],
-            sdo_down(0x2030, 3, 12.5, "expedited"),
-            {"drive": "switch_on_disabled"},
-        ),
-        vec(
-            p + "expedited-download-i8",
-            n,
-            [exp_down(n, 0x6060, 0, i8(-2)), down_ok(n, 0x6060, 0)],
-            sdo_down(0x6060, 0, -2, "expedited"),
-        ),
-        vec(
-            p + "expedited-download-u32-consumer",
-            n,
-            [exp_down(n, 0x1016, 1, u32(0x007F01F4)), down_ok(n, 0x1016, 1)],
-            sdo_down(0x1016, 1, 0x007F01F4, "expedited"),
-        ),
-        vec(
-            p + "segmented-upload-device-name",
-            n,
-            seg_upload(n, 0x1008, 0, DEVICE_NAME),
-            sdo_up(0x1008, 0, DEVICE_NAME.decode(), "segmented"),
-        ),
-        vec(
-            p + "segmented-download-label",
-            n,
-            seg_download(n, 0x2001, 0, LABEL),
-            sdo_down(0x2001, 0, LABEL.decode(), "segmented"),
-        ),
-        vec(
-            p + "segmented-upload-label",
-            n,
-            seg_upload(n, 0x2001, 0, LABEL),
-            sdo_up(0x2001, 0, LABEL.decode(), "segmented"),
-            {"label": LABEL.decode()},
-        ),
-        vec(
-            p + "store-all",
-            n,
-            [exp_down(n, 0x1010, 1, b"save"), down_ok(n, 0x1010, 1)],
-            sdo_down(0x1010, 1, 0x65766173, "expedited", effect="all parameters stored"),
-        ),
-        vec(
-            p + "restore-all",
-            n,
-            [exp_down(n, 0x1011, 1, b"load"), down_ok(n, 0x1011, 1)],
-            sdo_down(0x1011, 1, 0x64616F6C, "expedited", effect="defaults restored at the next reset"),
-        ),
-        vec(
-            p + "store-reads-capability",
-            n,
-            [up_init(n, 0x1010, 1), exp_up_resp(n, 0x1010, 1, u32(1))],
-            sdo_up(0x1010, 1, 1, "expedited"),
-        ),
-    ]
-    out += sdo_abort_vectors()
-    return out
+    if a.malformed is not None:
+        service, request = "sdo_malformed", sdo_req(n, a.malformed)
+    elif a.written is None:
+        service, request = UPLOAD, up_init(n, a.index, a.sub)
+    else:
+        service, request = DOWNLOAD, TRANSFERS[DOWNLOAD, transfer_of(a.written)](n, a.index, a.sub, a.written)[0]
+    meaning = abort_meaning(service, a.index, a.sub, a.code, a.name)
+    if a.written is not None:
+        meaning["data"] = a.written.hex().upper()
+    return vec("sdo/abort-" + a.case, n, [request, abort(N2H, n, a.index, a.sub, a.code)], meaning, a.given)
 
 
 def sdo_abort_vectors() -> list[dict]:
     p = "sdo/abort-"
     n = 1
-
-    def one(
-        case: str,
-        request: dict,
-        index: int,
-        sub: int,
-        code: int,
-        name: str,
-        given: dict | None = None,
-        service: str = "sdo_download",
-        data: bytes | None = None,
-    ) -> dict:
-        meaning = {"service": service, "index": hx(index), "subindex": sub, "abort": hx(code, 8), "abort_name": name}
-        if data is not None:
-            meaning["data"] = data.hex().upper()  # what the client writes
-        return vec(p + case, n, [request, abort(N2H, n, index, sub, code)], meaning, given)
-
-    out = [
-        one("no-object", up_init(n, 0x2F00, 0), 0x2F00, 0, 0x06020000, "no_object", service="sdo_upload"),
-        one("no-subindex", up_init(n, 0x1018, 9), 0x1018, 9, 0x06090011, "no_subindex", service="sdo_upload"),
-        one("read-only", exp_down(n, 0x1000, 0, u32(1)), 0x1000, 0, 0x06010002, "read_only", data=u32(1)),
-        one("ro-cob-id", exp_down(n, 0x1200, 1, u32(0x601)), 0x1200, 1, 0x06010002, "read_only", data=u32(0x601)),
-        one(
-            "length-mismatch",
-            exp_down(n, 0x1006, 0, u16(2000)),
-            0x1006,
-            0,
-            0x06070010,
-            "length_mismatch",
-            data=u16(2000),
-        ),
-        one(
-            "string-too-long",
-            sdo_req(n, bytes([0x21]) + mux(0x2001, 0) + u32(17)),
-            0x2001,
-            0,
-            0x06070012,
-            "length_too_high",
-            data=b"x" * 17,
-        ),
-        one("value-too-high", exp_down(n, 0x6060, 0, i8(5)), 0x6060, 0, 0x06090031, "value_too_high", data=i8(5)),
-        one("value-too-low", exp_down(n, 0x6060, 0, i8(-4)), 0x6060, 0, 0x06090032, "value_too_low", data=i8(-4)),
-        one("invalid-value", exp_down(n, 0x2000, 1, u8(2)), 0x2000, 1, 0x06090030, "invalid_value", data=u8(2)),
-        one(
-            "store-signature",
-            exp_down(n, 0x1010, 1, u32(0x12345678)),
-            0x1010,
-            1,
-            0x08000020,
-            "store_signature",
-            data=u32(0x12345678),
-        ),
-        one(
-            "device-state",
-            exp_down(n, 0x2010, 1, f32(1.0)),
-            0x2010,
-            1,
-            0x08000022,
-            "device_state",
-            {"nmt": "operational", "drive": "operation_enabled"},
-            data=f32(1.0),
-        ),
-        one(
-            "unknown-command",
-            sdo_req(n, bytes([0xE0]) + mux(0x1000, 0) + bytes(4)),
-            0x1000,
-            0,
-            0x05040001,
-            "command_specifier",
-            service="sdo_malformed",
-        ),
-        one(
-            "block-download-not-served",
-            sdo_req(n, bytes([0xC2]) + mux(0x2001, 0) + u32(16)),
-            0x2001,
-            0,
-            0x05040001,
-            "command_specifier",
-            service="sdo_malformed",
-        ),
-        one(
-            "wrong-dlc",
-            sdo_req(n, bytes([UP_INIT]) + mux(0x1000, 0)),
-            0x1000,
-            0,
-            0x05040001,
-            "command_specifier",
-            service="sdo_malformed",
-        ),
-    ]
+    out = [sdo_abort_vector(a) for a in SDO_ABORTS]
     # Toggle bit not alternated: the second download segment repeats toggle 0.
     seg = seg_download(n, 0x2001, 0, LABEL)
     bad = dict(seg[4])
-    bad["data"] = bytes([0x00]) + LABEL[7:14]
-    bad["data"] = bad["data"].hex().upper()
+    bad["data"] = (bytes([0x00]) + LABEL[7:14]).hex().upper()
     out.append(
         vec(
             p + "toggle",
             n,
             [*seg[:4], bad, abort(N2H, n, 0x2001, 0, 0x05030000)],
-            {
-                "service": "sdo_download",
-                "index": "0x2001",
-                "subindex": 0,
-                "abort": "0x05030000",
-                "abort_name": "toggle_bit",
-                "malformed": "the second segment repeats toggle 0",
-            },
+            abort_meaning(
+                DOWNLOAD, 0x2001, 0, 0x05030000, "toggle_bit", malformed="the second segment repeats toggle 0"
+            ),
         )
     )
     # Timeout: the client stops after the initiation.
@@ -664,14 +548,9 @@ def sdo_abort_vectors() -> list[dict]:
                 *seg_upload(n, 0x1008, 0, DEVICE_NAME)[:2],
                 abort(N2H, n, 0x1008, 0, 0x05040000) | {"after_ms": 1000, "within_ms": 1100},
             ],
-            {
-                "service": "sdo_upload",
-                "index": "0x1008",
-                "subindex": 0,
-                "abort": "0x05040000",
-                "abort_name": "timeout",
-                "malformed": "the client sends nothing after the initiation",
-            },
+            abort_meaning(
+                UPLOAD, 0x1008, 0, 0x05040000, "timeout", malformed="the client sends nothing after the initiation"
+            ),
         )
     )
     # The client aborts midway; the server forgets the transfer and serves the next one.
@@ -683,15 +562,14 @@ def sdo_abort_vectors() -> list[dict]:
             [
                 *up[:4],
                 abort(H2N, n, 0x1008, 0, 0x05040000),
-                up_init(n, 0x1000, 0),
-                exp_up_resp(n, 0x1000, 0, u32(0)),
+                *exp_upload(n, 0x1000, 0, u32(0)),
             ],
             {
                 "service": "sdo_upload",
                 "index": "0x1008",
                 "subindex": 0,
                 "client_abort": "0x05040000",
-                "then": sdo_up(0x1000, 0, 0, "expedited"),
+                "then": sdo_meaning(UPLOAD, 0x1000, 0, 0, "expedited"),
             },
         )
     )
@@ -843,10 +721,8 @@ def drive_vectors() -> list[dict]:
             p + case,
             n,
             [
-                exp_down(n, 0x6040, 0, u16(CONTROL[command])),
-                down_ok(n, 0x6040, 0),
-                up_init(n, 0x6041, 0),
-                exp_up_resp(n, 0x6041, 0, u16(STATUS[state_after])),
+                *exp_download(n, 0x6040, 0, u16(CONTROL[command])),
+                *exp_upload(n, 0x6041, 0, u16(STATUS[state_after])),
             ],
             {
                 "service": "drive",
@@ -874,11 +750,9 @@ def drive_vectors() -> list[dict]:
             p + "enable-unconfigured",
             n,
             [
-                exp_down(n, 0x6040, 0, u16(0x000F)),
-                down_ok(n, 0x6040, 0),
+                *exp_download(n, 0x6040, 0, u16(0x000F)),
                 emcy_frame(n, 0x6320, 0x21, 0, bytes(4)),
-                up_init(n, 0x6041, 0),
-                exp_up_resp(n, 0x6041, 0, u16(STATUS["fault"])),
+                *exp_upload(n, 0x6041, 0, u16(STATUS["fault"])),
             ],
             {
                 "service": "drive",
@@ -897,14 +771,11 @@ def drive_vectors() -> list[dict]:
             p + "capture-on-sync",
             n,
             [
-                exp_down(n, 0x2210, 0, u8(1)),
-                down_ok(n, 0x2210, 0),
+                *exp_download(n, 0x2210, 0, u8(1)),
                 frame(H2N, 0x080, b""),
                 frame(N2H, 0x181, None),
-                up_init(n, 0x2210, 0),
-                exp_up_resp(n, 0x2210, 0, u8(2)),
-                up_init(n, 0x2211, 1),
-                exp_up_resp(n, 0x2211, 1, f32(167.25)),
+                *exp_upload(n, 0x2210, 0, u8(2)),
+                *exp_upload(n, 0x2211, 1, f32(167.25)),
             ],
             {
                 "service": "capture",

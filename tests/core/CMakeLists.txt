@@ -13,3 +13,17 @@ foreach(src ${CDRA_CORE_TESTS})
   target_link_libraries(${name} PRIVATE cdra_core GTest::gtest_main Ceres::ceres)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Table 3.1 of the thesis as C++ for arm_ik_test, from the data file the host
+# tests read too.
+set(CDRA_TABLE_3_1_FILE ${PROJECT_SOURCE_DIR}/tests/data/table_3_1.yaml)
+set(CDRA_TABLE_3_1_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/cdra/generated/table_3_1.h)
+add_custom_command(
+  OUTPUT ${CDRA_TABLE_3_1_HEADER}
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/gen_table_3_1_header.py
+          ${CDRA_TABLE_3_1_FILE} ${CDRA_TABLE_3_1_HEADER}
+  DEPENDS ${CDRA_TABLE_3_1_FILE} ${PROJECT_SOURCE_DIR}/tools/gen_table_3_1_header.py
+          ${PROJECT_SOURCE_DIR}/tools/cpp_header.py
+  COMMENT "Generating Table 3.1 of the thesis")
+target_sources(arm_ik_test PRIVATE ${CDRA_TABLE_3_1_HEADER})
+target_include_directories(arm_ik_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

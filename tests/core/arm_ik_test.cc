@@ -23,36 +23,20 @@ inline int eigen_assert_failures = 0;
 #include "cdra/core/lie.h"
 #include "cdra/core/tilt_torsion.h"
 #include "cdra/generated/prototype_arm.h"
+#include "cdra/generated/table_3_1.h"
 
 namespace cdra::core {
 namespace {
 
-// Table 3.1: the four tool poses (rows of the 3x4 top of T_OF, rotations to
-// four decimals) and the 14 cable lengths (shoulder 6, elbow 2, wrist 6).
-struct TableRow {
-  double pose[12];
-  double lengths[14];
-};
-constexpr TableRow kTable31[4] = {
-    {{0.6155, -0.2282, 0.7544, 0, 0.1970, 0.9713, 0.1330, 0, -0.7631, 0.0668, 0.6428, 572},
-     {173.9, 156.8, 142.1, 147.2, 178.5, 189.4, 89.6, 127.2, 85.9, 98.8, 108.7, 123.8, 114.4,
-      104.8}},
-    {{0.8206, 0.1087, 0.5610, -25, -0.0498, 0.9916, -0.1193, 75, -0.5693, 0.0699, 0.8192, 522},
-     {158.4, 154.2, 123.9, 153.2, 184.7, 201.9, 118.9, 100.7, 108.7, 118.7, 118.0, 105.3, 95.1,
-      94.9}},
-    {{0.0911, -0.1361, 0.9865, 300, -0.0224, 0.9901, 0.1386, -100, -0.9956, -0.0348, 0.0872,
-      372},
-     {180.7, 176.4, 174.8, 154.4, 159.5, 152.1, 125.8, 92.9, 111.5, 94.5, 102.4, 102.4, 119.4,
-      115.5}},
-    {{0.8434, -0.0886, -0.5299, -75, 0.1045, 0.9945, 0, -100, 0.5270, -0.0554, 0.8480, 572},
-     {184.6, 164.9, 141.7, 139.6, 169.9, 185.3, 94.1, 123.7, 128.8, 104.4, 68.2, 68.1, 85.2,
-      119.5}},
-};
+// Table 3.1 (tests/data/table_3_1.yaml): the four tool poses and their 14
+// cable lengths.
+using generated::kTable31;
+using generated::Table31Row;
 
 // The table's pose with its rotation re-orthonormalised (nearest rotation,
 // U V^T of the SVD).
 template <typename T>
-RigidTransform<T> TablePose(const TableRow& row) {
+RigidTransform<T> TablePose(const Table31Row& row) {
   Mat3<double> r;
   r << row.pose[0], row.pose[1], row.pose[2], row.pose[4], row.pose[5], row.pose[6],
       row.pose[8], row.pose[9], row.pose[10];
@@ -64,7 +48,7 @@ RigidTransform<T> TablePose(const TableRow& row) {
 }
 
 template <typename T>
-double MaxLengthError(const ArmIkResult<T>& r, const TableRow& row) {
+double MaxLengthError(const ArmIkResult<T>& r, const Table31Row& row) {
   double e = 0;
   int k = 0;
   for (int i = 0; i < kModuleCount; ++i) {
@@ -87,7 +71,7 @@ ArmIkResult<T> FixedAngleIk(const ArmGeometry<T>& arm, const RigidTransform<T>& 
 // from the table's 14 lengths (a fine sweep, then golden-section refinement).
 template <typename T>
 T MatchTableAngle(const ArmGeometry<T>& arm, const RigidTransform<T>& pose,
-                  const TableRow& row) {
+                  const Table31Row& row) {
   constexpr int kSweep = 3600;
   const T step = T(2) * Pi<T>() / T(kSweep);
   const auto error = [&](T theta) { return MaxLengthError(FixedAngleIk(arm, pose, theta), row); };
@@ -152,7 +136,7 @@ TYPED_TEST_SUITE(ArmIkTest, Scalars);
 TYPED_TEST(ArmIkTest, ReproducesTable31) {
   using T = TypeParam;
   const ArmGeometry<T> arm = generated::PrototypeArm<T>();
-  for (const TableRow& row : kTable31) {
+  for (const Table31Row& row : kTable31) {
     const RigidTransform<T> pose = TablePose<T>(row);
     const ArmIkResult<T> table = FixedAngleIk(arm, pose, MatchTableAngle(arm, pose, row));
     ASSERT_EQ(table.status, IkStatus::kOk);
