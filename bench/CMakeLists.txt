@@ -14,22 +14,14 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# The default arm as C++, from the same arm file and generator as the main
-# build (firmware/CMakeLists.txt).
+# The default arm as C++, by the same rule as the main build.
 set(CDRA_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
-set(CDRA_ARM_FILE ${CDRA_ROOT}/host/cdra/data/prototype_arm.yaml)
-set(CDRA_ARM_HEADER ${CMAKE_BINARY_DIR}/generated/cdra/generated/prototype_arm.h)
-add_custom_command(
-  OUTPUT ${CDRA_ARM_HEADER}
-  COMMAND Python3::Interpreter ${CDRA_ROOT}/tools/gen_arm_header.py
-          ${CDRA_ARM_FILE} ${CDRA_ARM_HEADER} PrototypeArm
-  DEPENDS ${CDRA_ARM_FILE} ${CDRA_ROOT}/tools/gen_arm_header.py
-          ${CDRA_ROOT}/host/cdra/arm_file.py
-  COMMENT "Generating the default arm geometry")
+include(${CDRA_ROOT}/cmake/cdra_arm_header.cmake)
+cdra_arm_header(${CDRA_ROOT})
 
 add_executable(cdra_bench cdra_bench.cc ${CDRA_ARM_HEADER})
 target_include_directories(cdra_bench PRIVATE
-  ${CDRA_ROOT}/firmware/core/include ${CMAKE_BINARY_DIR}/generated)
+  ${CDRA_ROOT}/firmware/core/include ${CDRA_GENERATED_DIR})
 target_link_libraries(cdra_bench PRIVATE Eigen3::Eigen)
 target_compile_definitions(cdra_bench PRIVATE EIGEN_MPL2_ONLY)
 target_compile_options(cdra_bench PRIVATE -Wall -Wextra)
