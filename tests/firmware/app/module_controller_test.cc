@@ -312,6 +312,28 @@ TEST(ModuleController, SlackIsTakenUpBeforePositionControlStarts) {
   }
 }
 
+// A quick stop while the slack is still being taken up keeps taking it up,
+// then holds the pose the taut cables give, and drops the pending setpoint.
+TEST(ModuleController, QuickStopDuringTheTakeUpHoldsWhereTheCablesComeTaut) {
+  Rig rig(FactoryParameters(testing::kElbow));
+  rig.plant.PayOut(1, 10.0);
+  rig.plant.Write(&rig.encoders, &rig.sensors);
+  rig.controller.Sense(rig.encoders, rig.sensors, kDt);
+  rig.controller.Engage(Mode::kJointAngles);
+  ASSERT_EQ(Target(rig.controller, Joints({1.0f})), SetpointResult::kAccepted);
+  rig.Run(0.005);
+  ASSERT_TRUE(rig.controller.taking_up());
+  rig.controller.Hold();
+  EXPECT_EQ(Target(rig.controller, Joints({0.5f})), SetpointResult::kIgnored);
+  rig.Run(2.0);
+  EXPECT_FALSE(rig.controller.taking_up());
+  EXPECT_TRUE(rig.controller.setpoint().at_target());
+  const float held = rig.controller.setpoint().joints()(0);
+  EXPECT_LT(std::fabs(held), 0.1f) << "not the pending 1 rad";
+  EXPECT_NEAR(rig.PlantJoints()(0), held, 1.5 * M_PI / 180);
+  EXPECT_GE(rig.plant.Tensions().minCoeff(), 0.9 * rig.p.limits.min_tension_n);
+}
+
 // In mode -3 the tension loop is the take-up: it starts at once.
 TEST(ModuleController, TensionModeNeedsNoTakeUp) {
   Rig rig(FactoryParameters(testing::kElbow));
