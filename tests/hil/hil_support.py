@@ -349,10 +349,11 @@ def settle(h: Host) -> None:
     """Every module back to the power-on state: host heartbeat on, no SYNC, no fault, switch on
     disabled, pre-operational, at the home pose.
 
-    A module whose drives were on is power-cycled: with the drives off its drums turn freely,
-    the elastic cables unwind and the platform sags, and the firmware latches an FK-residual
-    fault that no fault reset clears (reported to the firmware: the residual check is not
-    gated on the drives being on). So is a module whose fault stays after a reset.
+    A module whose drives were on is power-cycled, so that the next test finds its plant at the
+    home pose: with the drives off its drums turn freely, the elastic cables unwind and the
+    platform drifts (the firmware takes that slack up on the next enable, firmware/app
+    take_up.h, but tests that compare with the true plant want the home pose). So is a module
+    whose fault stays after a reset.
     """
     arm = h.arm
     arm.sync.stop()

@@ -4,6 +4,7 @@ records the bus in a file python-can reads back (candump .log, .asc, .blf)."""
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import can
@@ -12,6 +13,7 @@ import pytest
 from hil_support import IN_VM, STATS, Host, Sims, cdra_cli
 
 import cdra
+from cdra.bus.drive import DriveState
 
 MOVES = {2: ("elbow", [0.3]), 1: ("shoulder", [0.2, 0.3, 0.1])}
 
@@ -57,6 +59,31 @@ def test_move_reaches_the_target(clean: Host, sims: Sims, node_id: int) -> None:
     assert np.abs(true_lengths - ik).max() < 0.05  # the plant is the nominal arm
     assert np.abs(reported - ik).max() < 1.0  # what the encoders say (cable stretch aside)
     assert all(x > 0 for x in out["tensions"][:cables])
+
+
+def test_re_enabling_after_an_unpowered_spell_takes_the_slack_up(clean: Host, sims: Sims) -> None:
+    """Disabled, the sim's drums turn freely and the cables go slack; enabled again, the firmware
+    takes the slack up before position control (firmware/app take_up.h) instead of faulting."""
+    h, t = clean, clean.transport
+    node_id = 1  # the shoulder, six cables
+    node = h.node(node_id)
+    h.dirty.add(node_id)
+    node.enable()
+    time.sleep(t.wall(0.5))
+    node.disable()
+    spell = sims.truth_after(node_id, sims.truth(node_id)["time_s"] + 3.0)
+    slack = max(f - g for f, g in zip(spell["free_lengths_mm"], spell["lengths_mm"], strict=True))
+    assert slack > 0.5, f"the cables should hang slack after 3 s unpowered (slack {slack:.2f} mm)"
+    node.enable()
+    taut = sims.truth_after(node_id, sims.truth(node_id)["time_s"] + 1.0)
+    assert node.drive_state() == DriveState.OPERATION_ENABLED, node.fault_text()
+    assert node.error_code() == 0
+    assert node.statusword() & 0x0400, "target reached: taken up, holding"
+    assert min(taut["tensions_n"]) > 4.5, taut["tensions_n"]
+    STATS.add(
+        f"{t.name}: re-enable after 3 s unpowered: slack up to {slack:.1f} mm, then tensions "
+        f"{np.round(taut['tensions_n'], 1).tolist()} N, no fault"
+    )
 
 
 @pytest.mark.parametrize("suffix", [".log", ".asc", ".blf"])
