@@ -1,18 +1,10 @@
 # The module controller's CANopen (CiA 301) slave, and its object dictionary
 # generated from protocol/cdra.eds (protocol/tools/gen_od_cpp.py).
-set(CDRA_EDS ${PROJECT_SOURCE_DIR}/protocol/cdra.eds)
-set(CDRA_OD_GENERATOR ${PROJECT_SOURCE_DIR}/protocol/tools/gen_od_cpp.py)
 set(CDRA_OD_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-set(CDRA_OD_SOURCES
-  ${CDRA_OD_DIR}/cdra/canopen/generated/cdra_od.h
-  ${CDRA_OD_DIR}/cdra/canopen/generated/cdra_od.cc)
-add_custom_command(
-  OUTPUT ${CDRA_OD_SOURCES}
-  COMMAND Python3::Interpreter ${CDRA_OD_GENERATOR}
-          ${CDRA_EDS} ${CDRA_OD_DIR} cdra_od cdra::canopen::od
-  DEPENDS ${CDRA_EDS} ${CDRA_OD_GENERATOR}
-          ${PROJECT_SOURCE_DIR}/protocol/tools/generated_file.py
-  COMMENT "Generating the object dictionary from protocol/cdra.eds")
+include(${PROJECT_SOURCE_DIR}/cmake/cdra_od.cmake)
+cdra_od(${PROJECT_SOURCE_DIR}/protocol/cdra.eds ${CDRA_OD_DIR} cdra_od
+        cdra::canopen::od
+        "Generating the object dictionary from protocol/cdra.eds")
 
 # The EMCY codes, error-register bits and SDO abort codes, generated from
 # protocol/errors.yaml (protocol/tools/gen_errors_cpp.py).

@@ -3,22 +3,13 @@
 # tests/firmware/testing (node_harness.h).
 find_package(GTest REQUIRED)
 include(${PROJECT_SOURCE_DIR}/tests/firmware/testing/cdra_test_hal.cmake)
-set(CDRA_OD_GENERATOR ${PROJECT_SOURCE_DIR}/protocol/tools/gen_od_cpp.py)
+include(${PROJECT_SOURCE_DIR}/cmake/cdra_od.cmake)
 
 # A second dictionary, from test.eds, for what protocol/cdra.eds does not
 # exercise (write-only objects, 64-bit types, event-driven PDOs ...).
 set(TEST_OD_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-set(TEST_OD_SOURCES
-  ${TEST_OD_DIR}/cdra/canopen/generated/test_od.h
-  ${TEST_OD_DIR}/cdra/canopen/generated/test_od.cc)
-add_custom_command(
-  OUTPUT ${TEST_OD_SOURCES}
-  COMMAND Python3::Interpreter ${CDRA_OD_GENERATOR}
-          ${CMAKE_CURRENT_SOURCE_DIR}/test.eds ${TEST_OD_DIR} test_od
-          cdra::canopen::test_od
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test.eds ${CDRA_OD_GENERATOR}
-          ${PROJECT_SOURCE_DIR}/protocol/tools/generated_file.py
-  COMMENT "Generating the unit-test object dictionary")
+cdra_od(${CMAKE_CURRENT_SOURCE_DIR}/test.eds ${TEST_OD_DIR} test_od
+        cdra::canopen::test_od "Generating the unit-test object dictionary")
 add_library(cdra_canopen_test_od STATIC ${TEST_OD_SOURCES})
 target_include_directories(cdra_canopen_test_od PUBLIC ${TEST_OD_DIR})
 target_link_libraries(cdra_canopen_test_od PUBLIC cdra_canopen)
