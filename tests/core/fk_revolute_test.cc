@@ -10,12 +10,14 @@
 #include "cdra/core/module_fk.h"
 #include "cdra/generated/prototype_arm.h"
 #include "fk_test_support.h"
+#include "thesis_examples.h"
 
 namespace cdra::core {
 namespace {
 
 using testing_support::AddNoise;
 using testing_support::Home;
+using testing_support::OneDofExample;
 using testing_support::PointError;
 using testing_support::RandomFeasibleJoints;
 using testing_support::RoundTripTol;
@@ -27,18 +29,6 @@ TYPED_TEST_SUITE(FkRevoluteTest, Scalars);
 
 ModuleGeometry<double> Elbow() {
   return generated::PrototypeArm<double>().module[kElbow];
-}
-
-// §4.3.5(a)'s example module.
-template <typename T>
-ModuleGeometry<T> OneDofExample() {
-  ModuleGeometry<T> g;
-  g.type = JointType::kRevolute;
-  g.base.resize(3, 2);
-  g.platform.resize(3, 2);
-  g.base << T(-100), T(100), T(0), T(0), T(-100), T(-100);
-  g.platform << T(-75), T(75), T(0), T(0), T(50), T(50);
-  return g;
 }
 
 TYPED_TEST(FkRevoluteTest, ElbowRoundTrips) {

@@ -13,11 +13,13 @@
 #include "cdra/core/module_fk.h"
 #include "cdra/generated/prototype_arm.h"
 #include "fk_test_support.h"
+#include "thesis_examples.h"
 
 namespace cdra::core {
 namespace {
 
 using testing_support::AddNoise;
+using testing_support::FourCableExample;
 using testing_support::Home;
 using testing_support::IsRotation;
 using testing_support::PointError;
@@ -40,22 +42,12 @@ ModuleGeometry<double> SphericalModule(int index) {
 const char* const kModuleNames[] = {"shoulder 3-3", "shoulder 6-3",
                                     "wrist 3-3", "wrist 6-3"};
 
-// Table 4.1's four-cable module: p1 shared by cables 1 and 4, p2 by 2 and 3.
-ModuleGeometry<double> FourCableExample() {
-  ModuleGeometry<double> g;
-  g.base.resize(3, 4);
-  g.platform.resize(3, 4);
-  g.base << 50, -50, -50, 50, 50, 50, -50, -50, -100, -100, -100, -100;
-  g.platform << 30, -30, -30, 30, 0, 0, 0, 0, 75, 75, 75, 75;
-  return g;
-}
-
 TEST(SupportsTetrahedronFk, DetectsSharedPlatformPoints) {
   const ArmGeometry<double> arm = generated::PrototypeArm<double>();
   for (int i = 0; i < 4; ++i) {
     EXPECT_TRUE(SupportsTetrahedronFk(SphericalModule(i))) << kModuleNames[i];
   }
-  EXPECT_TRUE(SupportsTetrahedronFk(FourCableExample()));
+  EXPECT_TRUE(SupportsTetrahedronFk(FourCableExample<double>()));
   EXPECT_FALSE(SupportsTetrahedronFk(arm.module[kElbow]));
   // Shared points found to within rounding (points read from a file).
   ModuleGeometry<double> g = arm.module[kShoulder];
@@ -72,7 +64,7 @@ TEST(SupportsTetrahedronFk, DetectsSharedPlatformPoints) {
   EXPECT_FALSE(SupportsTetrahedronFk(one));
   // A shared point whose two base points are in line with O cannot be
   // trilaterated (a circle of apexes).
-  ModuleGeometry<double> four = FourCableExample();
+  ModuleGeometry<double> four = FourCableExample<double>();
   four.base.col(3) = 2.0 * four.base.col(0);
   EXPECT_FALSE(SupportsTetrahedronFk(four));
 }
@@ -157,7 +149,7 @@ TYPED_TEST(FkTetrahedronTest, NoisyLengthsGiveProperRotationAndResidualOfTheNois
 // comes only from (3.30) forcing an inconsistent pair of points onto a
 // rotation, and the true pose wins.
 TEST(FkTetrahedron, FourCableExampleHomePose) {
-  const ModuleGeometry<double> g = FourCableExample();
+  const ModuleGeometry<double> g = FourCableExample<double>();
   const Mat3<double> I = Mat3<double>::Identity();
   const ModuleFkResult<double> fk = SolveTetrahedronFk(g, CableLengths(g, I));
   ASSERT_EQ(fk.status, FkStatus::kOk);
@@ -210,7 +202,7 @@ TYPED_TEST(FkTetrahedronTest, InconsistentAndBadInput) {
 // between the differences' two sides.
 TEST(FkTetrahedronJet, DerivativeMatchesFiniteDifferences) {
   using J = ceres::Jet<double, 1>;
-  const ModuleGeometry<double> gd = FourCableExample();
+  const ModuleGeometry<double> gd = FourCableExample<double>();
   const ModuleGeometry<J> gj = gd.Cast<J>();
   const Mat3<double> R = Rz(0.3) * Ry(0.4) * Rz(-0.5);
   const CableVector<double> l = CableLengths(gd, R);
