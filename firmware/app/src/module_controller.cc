@@ -37,7 +37,6 @@ void ModuleController::Configure(const Parameters& p,
   mode_ = Mode::kJointAngles;
   hold_ = false;
   take_up_.Stop();
-  loop_.set_taking_up(false);
   configured_ = true;
 }
 
@@ -83,7 +82,6 @@ void ModuleController::Engage(Mode mode) {
   } else {
     take_up_.Start();
   }
-  loop_.set_taking_up(take_up_.active());
   EngageReference();
 }
 
@@ -104,7 +102,6 @@ void ModuleController::EngageReference() {
 }
 
 void ModuleController::FinishTakeUp() {
-  loop_.set_taking_up(false);
   EngageReference();
   if (hold_) return;
   int joint = -1;
@@ -159,16 +156,12 @@ void ModuleController::SetTensionTarget(const core::CableVector<float>& t) {
   if (t.size() == tension_target_.size()) tension_target_ = t;
 }
 
-core::CableVector<float> ModuleController::PretensionLevels() const {
+void ModuleController::UpdateFeedforward() {
   const float lo = loop_.min_tension();
   const float hi = loop_.max_tension();
   const float level = lo + kPretensionFraction * (hi - lo);
-  const core::CableVector<float> levels = tension_target_.cwiseMax(level);
-  return levels.cwiseMin(hi);
-}
-
-void ModuleController::UpdateFeedforward() {
-  const core::CableVector<float> levels = PretensionLevels();
+  core::CableVector<float> levels = tension_target_.cwiseMax(level);
+  levels = levels.cwiseMin(hi);
   // The reference pose where there is one (mode -1), else the measured one;
   // with neither, no balance is known: uniform levels, integrate all.
   const int m = params_.cables();
@@ -184,7 +177,7 @@ void ModuleController::UpdateFeedforward() {
     feedforward_ = levels;
     return;
   }
-  feedforward_ = Pretension(null_projector_, levels, loop_.max_tension());
+  feedforward_ = Pretension(null_projector_, levels, hi);
 }
 
 void ModuleController::Drive(float dt, hal::Motors& motors) {
@@ -192,6 +185,7 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
   if (position_control()) {
     following_ = m_.length - setpoint_.lengths();
     UpdateFeedforward();
+    loop_.set_taking_up(take_up_.active());
     out_ = loop_.Position(m_.length, m_.rate, setpoint_.lengths(),
                           setpoint_.rates(), feedforward_, null_projector_,
                           dt);

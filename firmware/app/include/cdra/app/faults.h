@@ -36,28 +36,34 @@ struct FaultInfo {
 };
 
 constexpr FaultInfo Describe(Fault f) {
-  using namespace canopen;  // NOLINT: the generated error constants
   switch (f) {
     case kFaultEStop:
-      return {kEmcyEstop, kEmcyEstopRegister, "estop"};
+      return {canopen::kEmcyEstop, canopen::kEmcyEstopRegister, "estop"};
     case kFaultHeartbeat:
-      return {kEmcyHeartbeatLost, kEmcyHeartbeatLostRegister, "heartbeat_lost"};
+      return {canopen::kEmcyHeartbeatLost, canopen::kEmcyHeartbeatLostRegister,
+              "heartbeat_lost"};
     case kFaultTensionHigh:
-      return {kEmcyTensionHigh, kEmcyTensionHighRegister, "tension_high"};
+      return {canopen::kEmcyTensionHigh, canopen::kEmcyTensionHighRegister,
+              "tension_high"};
     case kFaultTensionLow:
-      return {kEmcyTensionLow, kEmcyTensionLowRegister, "tension_low"};
+      return {canopen::kEmcyTensionLow, canopen::kEmcyTensionLowRegister,
+              "tension_low"};
     case kFaultFkResidual:
-      return {kEmcyFkResidual, kEmcyFkResidualRegister, "fk_residual"};
+      return {canopen::kEmcyFkResidual, canopen::kEmcyFkResidualRegister,
+              "fk_residual"};
     case kFaultJointLimit:
-      return {kEmcyJointLimit, kEmcyJointLimitRegister, "joint_limit"};
+      return {canopen::kEmcyJointLimit, canopen::kEmcyJointLimitRegister,
+              "joint_limit"};
     case kFaultFollowing:
-      return {kEmcyFollowingError, kEmcyFollowingErrorRegister,
+      return {canopen::kEmcyFollowingError,
+              canopen::kEmcyFollowingErrorRegister,
               "following_error"};
     case kFaultParameters:
-      return {kEmcyParameterError, kEmcyParameterErrorRegister,
+      return {canopen::kEmcyParameterError,
+              canopen::kEmcyParameterErrorRegister,
               "parameter_error"};
   }
-  return {0x1000, kErrorGeneric, "generic"};
+  return {0x1000, canopen::kErrorGeneric, "generic"};
 }
 
 // Non-fault EMCY codes the application raises (errors.yaml, fault: false).

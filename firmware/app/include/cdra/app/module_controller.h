@@ -122,8 +122,6 @@ class ModuleController {
   bool configured_ = false;
   int32_t home_counts_[kMaxCables] = {};
   int home_cables_ = 0;
-  // The pre-tension levels: the tension setpoints, at least the default.
-  core::CableVector<float> PretensionLevels() const;
   void UpdateFeedforward();
   // The references from the measured state, the integrators cleared.
   void EngageReference();
