@@ -14,6 +14,7 @@ add_custom_command(
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/app_vectors.py
           ${CDRA_APP_VECTOR_STEPS} ${CDRA_VECTOR_FILES}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app_vectors.py ${CDRA_VECTOR_FILES}
+          ${PROJECT_SOURCE_DIR}/tests/firmware/testing/vector_steps.py
   COMMENT "Converting the application's protocol vectors")
 add_custom_target(cdra_app_vector_steps DEPENDS ${CDRA_APP_VECTOR_STEPS})
 

@@ -24,27 +24,16 @@ Usage: app_vectors.py OUT VECTORS.jsonl...
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
-APPLICATION_ABORTS = {"invalid_value", "device_state"}
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "testing"))
+from vector_steps import application_reason, frame_step, load_vectors
 
 
 def is_application(v: dict) -> bool:
     m = v.get("meaning", {})
-    service = m.get("service", "")
-    return service in ("drive", "capture") or m.get("abort_name") in APPLICATION_ABORTS or "drive_after" in m
-
-
-def hexdata(data) -> str:
-    if data is None:
-        return "*"
-    return data.upper() if data else "-"
-
-
-def ms(value) -> int:
-    return -1 if value is None else int(value)
+    return application_reason(m) is not None or "drive_after" in m
 
 
 def steps_for(v: dict) -> list[str]:
@@ -60,12 +49,8 @@ def steps_for(v: dict) -> list[str]:
     if given:
         raise ValueError(f"{v['name']}: given {sorted(given)} not understood")
     for f in v["frames"]:
-        ident = int(f["id"], 16)
-        if f["dir"] == "host->node":
-            out.append(f"host {ident:03X} {hexdata(f['data'])}")
-            continue
-        line = f"expect {ident:03X} {hexdata(f['data'])} {ms(f.get('after_ms'))} {ms(f.get('within_ms'))}"
-        if "statusword_mask" in m and (f["data"] or "").upper().startswith("4B416000"):
+        line = frame_step(f)
+        if f["dir"] == "node->host" and "statusword_mask" in m and (f["data"] or "").upper().startswith("4B416000"):
             mask = int(m["statusword_mask"], 16)
             line += f" FFFFFFFF{mask & 0xFF:02X}{mask >> 8:02X}0000"
         out.append(line)
@@ -78,12 +63,9 @@ def steps_for(v: dict) -> list[str]:
 
 def main(argv: list[str]) -> int:
     lines = []
-    for path in sorted(argv[2:]):
-        for text in Path(path).read_text().splitlines():
-            if text.strip():
-                v = json.loads(text)
-                if is_application(v):
-                    lines += steps_for(v)
+    for v in load_vectors(argv[2:]):
+        if is_application(v):
+            lines += steps_for(v)
     Path(argv[1]).write_text("\n".join(lines) + "\n")
     return 0
 

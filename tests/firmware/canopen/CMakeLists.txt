@@ -24,6 +24,7 @@ add_custom_command(
           ${PROJECT_SOURCE_DIR}/protocol/cdra.eds ${CDRA_VECTOR_STEPS}
           ${CDRA_VECTOR_FILES}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vectors_to_steps.py
+          ${PROJECT_SOURCE_DIR}/tests/firmware/testing/vector_steps.py
           ${PROJECT_SOURCE_DIR}/protocol/cdra.eds ${CDRA_VECTOR_FILES}
   COMMENT "Converting the protocol frame vectors")
 add_custom_target(cdra_canopen_vector_steps DEPENDS ${CDRA_VECTOR_STEPS})

@@ -24,22 +24,14 @@ here and replayed by the application's tests. Usage:
 
 from __future__ import annotations
 
-import json
 import struct
 import sys
 from pathlib import Path
 
 import canopen
 
-# Vectors whose frames the application decides, not the CANopen slave.
-APPLICATION_SERVICES = {
-    "drive": "the CiA 402 drive state machine is the application's",
-    "capture": "capture-on-SYNC is the application's",
-}
-APPLICATION_ABORTS = {  # protocol/errors.yaml: who refuses with these
-    "invalid_value": "enumerations are checked by the application",
-    "device_state": "the application refuses configuration while operation is enabled",
-}
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "testing"))
+from vector_steps import application_reason, frame_step, load_vectors
 
 STRUCT = {
     0x01: "<B",
@@ -63,16 +55,6 @@ def var(od, index: int, sub: int):
 
 def pack(od, index: int, sub: int, raw) -> str:
     return struct.pack(STRUCT[var(od, index, sub).data_type], raw).hex().upper()
-
-
-def hexdata(data) -> str:
-    if data is None:
-        return "*"
-    return data.upper() if data else "-"
-
-
-def ms(value) -> int:
-    return -1 if value is None else int(value)
 
 
 def given_steps(od, v: dict) -> tuple[str, list[str]]:
@@ -125,17 +107,10 @@ def pdo_steps(od, v: dict, nmt: str) -> tuple[str, list[str]]:
     return nmt, steps
 
 
-def frame_step(f: dict) -> str:
-    ident = int(f["id"], 16)
-    if f["dir"] == "host->node":
-        return f"host {ident:03X} {hexdata(f['data'])}"
-    return f"expect {ident:03X} {hexdata(f['data'])} {ms(f.get('after_ms'))} {ms(f.get('within_ms'))}"
-
-
 def steps_for(od, v: dict) -> list[str]:
     name, m = v["name"], v.get("meaning", {})
     service = m.get("service", "")
-    reason = APPLICATION_SERVICES.get(service) or APPLICATION_ABORTS.get(m.get("abort_name", ""))
+    reason = application_reason(m)
     if reason:
         return [f"vector {name} {v['node']} pre_operational", f"skip {reason}", "end"]
     nmt, steps = given_steps(od, v)
@@ -155,10 +130,8 @@ def steps_for(od, v: dict) -> list[str]:
 def main(argv: list[str]) -> int:
     od = canopen.import_od(argv[1], 1)
     lines = []
-    for path in sorted(argv[3:]):
-        for text in Path(path).read_text().splitlines():
-            if text.strip():
-                lines += steps_for(od, json.loads(text))
+    for v in load_vectors(argv[3:]):
+        lines += steps_for(od, v)
     out = Path(argv[2])
     out.write_text("\n".join(lines) + "\n")
     return 0

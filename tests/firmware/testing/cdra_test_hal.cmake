@@ -1,6 +1,7 @@
 # The test doubles the firmware test suites share (header-only): the
 # in-memory HAL (fake_hal.h), frames as hex (can_hex.h) and the vector
-# replay steps (vector_steps.h). Included by each suite that links
+# replay steps (vector_steps.h, and vector_steps.py for the generators that
+# write them). Included by each suite that links
 # cdra_test_hal (tests/firmware/canopen, tests/firmware/app, boards/sim),
 # since any of them may be built without the others; defined once.
 include_guard(GLOBAL)
