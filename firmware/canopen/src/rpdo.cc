@@ -2,7 +2,6 @@
 
 #include <cstring>
 
-#include "cdra/canopen/cob_id.h"
 #include "cdra/canopen/pdo_parameters.h"
 
 namespace cdra::canopen {
@@ -10,17 +9,12 @@ namespace cdra::canopen {
 void Rpdo::Configure(ObjectDictionary& od, uint16_t comm_index,
                      uint16_t map_index) {
   Stop();
-  const uint32_t cob_id =
-      od.Get<uint32_t>(comm_index, kPdoCobIdSub, kCobIdInvalid);
-  const uint8_t type =
-      od.Get<uint8_t>(comm_index, kPdoTypeSub, kPdoEventProfile);
-  can_id_ = CanId(cob_id);
-  synchronous_ = type <= kPdoMaxSyncType;
-  deadline_us_ =
-      uint64_t{od.Get<uint16_t>(comm_index, kPdoEventTimerSub, 0)} * 1000;
-  enabled_ = CobIdValid(cob_id) && (cob_id & kCobIdExtended) == 0 &&
-             PdoTypeSupported(type) &&
-             map_.Resolve(od, map_index, PdoMap::Direction::kReceive);
+  const PdoComm c = ReadPdoComm(od, comm_index);
+  can_id_ = c.can_id;
+  synchronous_ = c.synchronous;
+  deadline_us_ = c.event_us;
+  enabled_ =
+      c.usable && map_.Resolve(od, map_index, PdoMap::Direction::kReceive);
 }
 
 Rpdo::Result Rpdo::OnFrame(const hal::CanFrame& frame, uint64_t now_us) {

@@ -1,26 +1,19 @@
 #include "cdra/canopen/tpdo.h"
 
-#include "cdra/canopen/cob_id.h"
 #include "cdra/canopen/pdo_parameters.h"
 
 namespace cdra::canopen {
 
 void Tpdo::Configure(ObjectDictionary& od, uint16_t comm_index,
                      uint16_t map_index) {
-  const uint32_t cob_id =
-      od.Get<uint32_t>(comm_index, kPdoCobIdSub, kCobIdInvalid);
-  const uint8_t type =
-      od.Get<uint8_t>(comm_index, kPdoTypeSub, kPdoEventProfile);
-  can_id_ = CanId(cob_id);
-  synchronous_ = type <= kPdoMaxSyncType;
-  sync_period_ = synchronous_ ? type : 0;
-  inhibit_us_ =
-      uint64_t{od.Get<uint16_t>(comm_index, kPdoInhibitSub, 0)} * 100;
-  event_us_ =
-      uint64_t{od.Get<uint16_t>(comm_index, kPdoEventTimerSub, 0)} * 1000;
-  enabled_ = CobIdValid(cob_id) && (cob_id & kCobIdExtended) == 0 &&
-             PdoTypeSupported(type) &&
-             map_.Resolve(od, map_index, PdoMap::Direction::kTransmit);
+  const PdoComm c = ReadPdoComm(od, comm_index);
+  can_id_ = c.can_id;
+  synchronous_ = c.synchronous;
+  sync_period_ = synchronous_ ? c.type : 0;
+  inhibit_us_ = c.inhibit_us;
+  event_us_ = c.event_us;
+  enabled_ =
+      c.usable && map_.Resolve(od, map_index, PdoMap::Direction::kTransmit);
   sync_count_ = 0;
   pending_ = false;
 }
