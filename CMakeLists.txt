@@ -12,7 +12,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(CDRA_ROOT ${PROJECT_SOURCE_DIR})
+include(cmake/cdra_python.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)

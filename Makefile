@@ -8,22 +8,25 @@ SHELL := /bin/bash
 # Steps run in the order listed; each build tool parallelises itself.
 .NOTPARALLEL:
 
-PYTHON ?= python3
 # `make BUILD=dir ...` builds elsewhere than build/ (as the help says).
 BUILD ?= build
 JOBS ?= $(shell nproc)
 ABS_BUILD := $(abspath $(BUILD))
 
-# Debian 12 packages. Later issues: append to APT_PACKAGES, one `+=` line
-# per group with a comment saying what needs it.
-APT_PACKAGES := build-essential cmake ninja-build
-APT_PACKAGES += libeigen3-dev libceres-dev libgtest-dev googletest
-APT_PACKAGES += gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-APT_PACKAGES += qemu-system-arm
-# Without a python3 on PATH (or with Debian's own), install Debian's Python
-# with its headers (the nanobind extension) and pip.
-PYTHON_PATH := $(shell command -v $(PYTHON))
-APT_PACKAGES += $(if $(filter-out /usr/bin/%,$(PYTHON_PATH)),,python3 python3-dev python3-pip)
+# The Python side lives in the checkout's virtual environment, made by
+# `make setup` from the python3 on PATH (BASE_PYTHON). Every target, CMake's
+# generators and the VM runner use it: its bin/ goes first on PATH.
+BASE_PYTHON := $(or $(shell command -v python3),/usr/bin/python3)
+VENV := $(abspath .venv)
+PYTHON := $(VENV)/bin/python
+export VIRTUAL_ENV := $(VENV)
+export PATH := $(VENV)/bin:$(PATH)
+
+# Debian 12 packages: declared in tools/setup/debian-packages.txt. Without a
+# python3 on PATH (or with Debian's own), add Debian's Python with its headers
+# (the nanobind extension) and venv.
+APT_PACKAGES := $(shell sed -e 's/\#.*//' tools/setup/debian-packages.txt)
+APT_PACKAGES += $(if $(filter-out /usr/bin/%,$(BASE_PYTHON)),,python3 python3-dev python3-venv)
 
 # Setup scripts of other parts, each idempotent, run after the packages
 # above. Later issues: append theirs here.
@@ -37,33 +40,47 @@ PYTEST_DIRS := tests/host tests/protocol
 # SocketCAN vcan0 in the VM of tests/vm, in one boot (the sims' clock slowed there).
 HIL_SIM := $(ABS_BUILD)/boards/sim/cdra-sim
 
+# `make setup` leaves this stamp; the targets that need the set-up checkout run
+# setup first when it is missing or older than a declaration of what setup
+# installs (a dependency added to a pyproject.toml installs itself).
+SETUP_STAMP := $(VENV)/.cdra-setup
+SETUP_INPUTS := tools/setup/debian-packages.txt $(wildcard tools/setup/*.sh) \
+  $(wildcard */pyproject.toml) $(SETUP_HOOKS)
+
 .PHONY: help setup test build ctest cross pytest hil lint format bench clean
 
 help: ## list the targets
 	@grep -E '^[a-z]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/^([a-z]+):.*## /  \1\t/' | expand -t 12
 
-setup: ## install everything on a fresh Debian 12 machine (idempotent, safe to re-run)
+setup: ## install everything on a fresh Debian 12 machine, Python into .venv (idempotent)
 	tools/setup/apt-install.sh $(APT_PACKAGES)
-	tools/setup/python-install.sh $(PYTHON)
+	tools/setup/python-install.sh $(BASE_PYTHON) $(VENV)
 	for hook in $(SETUP_HOOKS); do "$$hook"; done
+	touch $(SETUP_STAMP)
 
-test: lint build ctest cross pytest hil ## build and run every test; stops at the first failure
+$(SETUP_STAMP): $(SETUP_INPUTS)
+	$(MAKE) setup
 
-build: ## configure and build the CMake project (core tests, generated headers) in build/
-	cmake -S . -B $(BUILD) -G Ninja --log-level=WARNING
+test: $(SETUP_STAMP) lint build ctest cross pytest hil ## build and run every test; stops at the first failure
+
+# CMake's generators run with the environment's Python.
+CMAKE_CONFIGURE = cmake -S . -B $(BUILD) -G Ninja --log-level=WARNING -DPython3_EXECUTABLE=$(PYTHON)
+
+build: $(SETUP_STAMP) ## configure and build the CMake project (core tests, generated headers) in build/
+	$(CMAKE_CONFIGURE)
 	cmake --build $(BUILD)
 
 ctest: build ## run the C++ tests (GoogleTest) of the CMake build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # Needs only the generated arm header from the CMake project, not its tests.
-cross: ## the core in float for the Cortex-M4F, run under QEMU against the host's double results
-	cmake -S . -B $(BUILD) -G Ninja --log-level=WARNING
+cross: $(SETUP_STAMP) ## the core in float for the Cortex-M4F, run under QEMU against the host's double results
+	$(CMAKE_CONFIGURE)
 	cmake --build $(BUILD) --target cdra_generated
 	$(MAKE) -s -j $(JOBS) -C firmware/targets/cortex_m4 OUT=$(ABS_BUILD)/cortex_m4 GENERATED=$(ABS_BUILD)/generated
 
 # pytest exits 5 when it collects nothing: that is a failure, said out loud.
-pytest: ## run the Python tests (bindings, CLI; PYTEST_DIRS)
+pytest: $(SETUP_STAMP) ## run the Python tests (bindings, CLI; PYTEST_DIRS)
 	@rc=0; $(PYTHON) -m pytest -q $(PYTEST_DIRS) || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest: no tests collected in $(PYTEST_DIRS)" >&2; fi; \
 	exit $$rc
@@ -73,18 +90,18 @@ hil: build ## HIL tests: the sims on udp_multicast here, then on SocketCAN vcan0
 	CDRA_SIM=$(HIL_SIM) RUN_VCAN_ENV="CDRA_SIM $${RUN_VCAN_ENV:-}" tests/vm/run-vcan --timeout 1500 -- \
 	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/hil -k socketcan
 
-lint: ## check the Python with ruff (lint and format)
+lint: $(SETUP_STAMP) ## check the Python with ruff (lint and format)
 	$(PYTHON) -m ruff check .
 	$(PYTHON) -m ruff format --check .
 
-format: ## reformat the Python with ruff and apply its safe fixes
+format: $(SETUP_STAMP) ## reformat the Python with ruff and apply its safe fixes
 	$(PYTHON) -m ruff format .
 	$(PYTHON) -m ruff check --fix .
 
-bench: ## time ours against the peers (not part of test); prints a table, writes build/bench.json
-	cmake -S bench -B $(BUILD)/bench -G Ninja -DCMAKE_BUILD_TYPE=Release --log-level=WARNING
+bench: $(SETUP_STAMP) ## time ours against the peers (not part of test); prints a table, writes build/bench.json
+	cmake -S bench -B $(BUILD)/bench -G Ninja -DCMAKE_BUILD_TYPE=Release --log-level=WARNING -DPython3_EXECUTABLE=$(PYTHON)
 	cmake --build $(BUILD)/bench
 	$(PYTHON) bench/run.py --cpp $(BUILD)/bench/cdra_bench --out $(BUILD)/bench.json
 
-clean: ## remove the build directory build/
+clean: ## remove the build directory build/ (the environment .venv stays; `rm -rf .venv` for a new one)
 	rm -rf $(BUILD)

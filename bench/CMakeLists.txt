@@ -11,11 +11,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(CDRA_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+include(${CDRA_ROOT}/cmake/cdra_python.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # The default arm as C++, by the same rule as the main build.
-set(CDRA_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 include(${CDRA_ROOT}/cmake/cdra_arm_header.cmake)
 cdra_arm_header(${CDRA_ROOT})
 

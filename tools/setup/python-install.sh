@@ -1,21 +1,38 @@
 #!/usr/bin/env bash
-# Installs the Python side into the python3 on PATH (a pyenv one on the
-# project's machines): the build tools of the host extension, then the host
-# package itself, editable, with its dev extra (tests, linters, peers of the
-# benchmarks). Idempotent: pip skips what is already satisfied.
-# Usage: tools/setup/python-install.sh PYTHON
+# Makes the checkout's virtual environment VENV from the interpreter BASE (the
+# python3 on PATH) and installs the Python side into it, never into BASE's own
+# site-packages: first the build requirements of the host extension (read from
+# host/pyproject.toml, [build-system]; an editable build rebuilds on import, so
+# they must stay installed), then the project's own packages, editable, with
+# the dev extra (tests, linters, peers of the benchmarks). Every third-party
+# package comes from a declaration in a pyproject.toml: a dependency declared
+# nowhere is missing here, and fails the tests.
+# Idempotent: an existing environment of the same interpreter is kept, and pip
+# skips what is already satisfied.
+# Usage: tools/setup/python-install.sh BASE VENV
 set -euo pipefail
 
-python=$1
+base=$1
+venv=$2
 cd "$(dirname "$0")/../.."  # the repository root: host/ is relative to it
-pip=("$python" -m pip install --quiet --disable-pip-version-check --root-user-action=ignore)
-# A Debian system Python refuses system-wide installs (PEP 668); the
-# machines this targets are dedicated to the project.
-if "$python" -c 'import pathlib, sys, sysconfig
-sys.exit(not (pathlib.Path(sysconfig.get_path("stdlib")) / "EXTERNALLY-MANAGED").exists())'; then
-  export PIP_BREAK_SYSTEM_PACKAGES=1
+
+# The version BASE reports; an environment made from another one is made anew
+# (its compiled extension would not load).
+want=$("$base" -c 'import sys; print("%d.%d.%d" % sys.version_info[:3])')
+have=$("$venv/bin/python" -c 'import sys; print("%d.%d.%d" % sys.version_info[:3])' 2>/dev/null || true)
+if [[ "$have" != "$want" ]]; then
+  echo "venv: making $venv from $base (Python $want)"
+  rm -rf "$venv"
+  "$base" -m venv "$venv"
 fi
-echo "pip: scikit-build-core, nanobind"
-"${pip[@]}" scikit-build-core nanobind
-echo "pip: host package (editable, dev extra)"
+
+python="$venv/bin/python"
+pip=("$python" -m pip install --quiet --disable-pip-version-check)
+build_requires=$("$python" -c 'import tomllib
+with open("host/pyproject.toml", "rb") as f:
+    print("\n".join(tomllib.load(f)["build-system"]["requires"]))')
+mapfile -t build_requires <<<"$build_requires"
+echo "pip: ${build_requires[*]}"
+"${pip[@]}" "${build_requires[@]}"
+echo "pip: the host package (editable, dev extra)"
 "${pip[@]}" --no-build-isolation -e 'host[dev]'
