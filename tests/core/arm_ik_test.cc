@@ -131,8 +131,9 @@ using Scalars = ::testing::Types<double, float>;
 TYPED_TEST_SUITE(ArmIkTest, Scalars);
 
 // Table 3.1: some theta_os2 reproduces all 14 lengths within 0.15 mm, and the
-// optimised solution's m_J is at least the table posture's (notes.md: (ii),
-// (iii) are 2 % and 1 % below the maximum, (i), (iv) at it within 0.5 deg).
+// optimised solution's m_J is at least the table posture's ((ii), (iii) are
+// 2 % and 1 % below the maximum, (i), (iv) at it within 0.5 deg:
+// docs/conventions.md, "Table 3.1").
 TYPED_TEST(ArmIkTest, ReproducesTable31) {
   using T = TypeParam;
   const ArmGeometry<T> arm = generated::PrototypeArm<T>();
@@ -146,7 +147,8 @@ TYPED_TEST(ArmIkTest, ReproducesTable31) {
     ASSERT_EQ(best.status, IkStatus::kOk);
     EXPECT_TRUE(best.feasible) << best.reasons;
     EXPECT_GE(best.manipulability, table.manipulability);
-    EXPECT_LT(best.manipulability, T(1.03) * table.manipulability);  // notes.md
+    // The largest gap, posture (ii)'s, is about 2 % (docs/conventions.md).
+    EXPECT_LT(best.manipulability, T(1.03) * table.manipulability);
     this->ExpectPoseNear(ToolPose(arm, best.rotation[0], best.rotation[1], best.rotation[2]),
                          pose);
   }

@@ -21,7 +21,8 @@ ModuleGeometry<T> OneDofExample() {
 }
 
 // Table 4.1: b1..b4 = (+-50, +-50, -100); cables 1 and 4 end at
-// p1 = (30, 0, 75), cables 2 and 3 at p2 = (-30, 0, 75) (notes.md).
+// p1 = (30, 0, 75), cables 2 and 3 at p2 = (-30, 0, 75)
+// (docs/conventions.md, "Table 4.1").
 template <typename T>
 ModuleGeometry<T> FourCableExample() {
   ModuleGeometry<T> g;

@@ -2,7 +2,7 @@
 and the host's bus, on two transports:
 
 - udp_multicast, natively, inside a private network namespace with loopback only that the
-  session creates and removes (notes.md): this pytest process enters it (setns), so the
+  session creates and removes (docs/virtual-can.md): this pytest process enters it (setns), so the
   sims it starts and every socket it opens are in there;
 - socketcan on vcan0 where the kernel has AF_CAN (the VM: tests/vm/run-vcan), with the sims'
   clock slowed ($CDRA_HIL_CLOCK_SCALE, default 0.1 in the VM).

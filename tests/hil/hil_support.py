@@ -37,7 +37,7 @@ CLONE_NEWNET = 0x40000000
 NETNS_PREFIX = "cdra-hil-"
 
 
-# --- the private network namespace (notes.md, "Virtual CAN on these machines") ---
+# --- the private network namespace (docs/virtual-can.md, "udp_multicast in a private network namespace") ---
 
 
 def _ip(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:

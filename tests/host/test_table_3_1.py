@@ -60,7 +60,7 @@ def test_table_lengths_at_the_matching_theta_os2(arm: cdra.Arm, name: str) -> No
 
 @pytest.mark.parametrize("name", POSES)
 def test_optimised_manipulability_is_at_least_the_tables(arm: cdra.Arm, name: str) -> None:
-    # notes.md: postures (ii) and (iii) of the table are below the maximum.
+    # Postures (ii) and (iii) of the table are below the maximum: docs/conventions.md, "Table 3.1".
     pose, lengths = TABLE_3_1[name]
     table_posture = arm.ik(pose, theta_os2=table_theta_os2(arm, pose, np.array(lengths)))
     ours = ik_json("--pose", pose_text(pose))

@@ -1,8 +1,8 @@
 """cdra-sim on real SocketCAN, against python-can's socketcan interface (boards/sim/README.md).
 
-Runs where the kernel has AF_CAN and $CDRA_SIM_VCAN (default vcan0) exists: inside tests/vm/run-vcan
-on these machines, whose kernel has no CAN (skipped here). The VM computes about 35x slower than
-native, so the sim runs at a tenth of real time there. The sim binary is $CDRA_SIM, else
+Runs where the kernel has AF_CAN and $CDRA_SIM_VCAN (default vcan0) exists, e.g. inside tests/vm/run-vcan
+on a kernel without CAN (skipped outside it; docs/virtual-can.md). The VM computes about 37x slower
+than native, so the sim runs at a tenth of real time there. The sim binary is $CDRA_SIM, else
 build/boards/sim/cdra-sim.
 """
 

@@ -1,9 +1,9 @@
 """cdra-sim's udp_multicast backend against real python-can (boards/sim/README.md).
 
 Everything runs inside a private network namespace whose only interface is loopback, made and removed
-by the `netns` fixture (recipe: /work/shared/notes.md, "Virtual CAN on these machines"): outside one,
-the multicast route of these machines leaves by the real interface. Needs root and `ip`; skips
-otherwise. The sim binary is $CDRA_SIM (ctest sets it), else build/boards/sim/cdra-sim.
+by the `netns` fixture (docs/virtual-can.md, "udp_multicast in a private network namespace"): outside
+one, the multicast route may leave by a real interface. Needs root and `ip`; skips otherwise. The sim
+binary is $CDRA_SIM (ctest sets it), else build/boards/sim/cdra-sim.
 """
 
 from __future__ import annotations

@@ -3,8 +3,8 @@
 // are not subscribed to. The kernel does not echo our own frames back to
 // this socket (CAN_RAW_RECV_OWN_MSGS off) but does pass them to every
 // other socket on the host (loopback on, its default), as a real bus would.
-// Where the kernel has no AF_CAN (the machines here: notes.md), Open fails
-// with an error that says so.
+// Where the kernel has no AF_CAN (some CI containers: docs/virtual-can.md),
+// Open fails with an error that says so.
 #ifndef CDRA_BOARDS_SIM_SOCKETCAN_PORT_H_
 #define CDRA_BOARDS_SIM_SOCKETCAN_PORT_H_
 

@@ -11,9 +11,9 @@
 // not filter them); a CAN controller does not, so the sim sends from a
 // second socket and drops what arrives from that socket's address.
 //
-// Here (these machines) the bus must only run inside a private network
-// namespace whose only interface is loopback: /work/shared/notes.md and
-// boards/sim/README.md.
+// Where the multicast route leaves by a real interface, the bus must only
+// run inside a private network namespace whose only interface is loopback:
+// docs/virtual-can.md and boards/sim/README.md.
 #ifndef CDRA_BOARDS_SIM_UDP_MULTICAST_PORT_H_
 #define CDRA_BOARDS_SIM_UDP_MULTICAST_PORT_H_
 
@@ -30,8 +30,9 @@ struct UdpMulticastOptions {
   // UdpMulticastBus.DEFAULT_GROUP_IPv4 and the default port of python-can.
   std::string group = "239.74.163.2";
   uint16_t port = 43113;
-  // Room for bursts (notes.md: an unpaced burst of 2000 frames lost 15 %
-  // with default buffers); the kernel caps it at net.core.rmem_max.
+  // Room for bursts (an unpaced burst of 2000 frames lost 15 % with default
+  // buffers: docs/virtual-can.md, "Loss on udp_multicast"); the kernel caps
+  // it at net.core.rmem_max.
   int receive_buffer_bytes = 1 << 20;
 };
 

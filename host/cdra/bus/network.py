@@ -33,7 +33,8 @@ NMT_COMMANDS = {
     "reset-communication": 0x82,
 }
 HOST_NMT_STATE = 0x05  # the host is operational while connected
-UDP_RECEIVE_BUFFER = 1 << 21  # a virtual bus drops frames under bursts (notes.md): room for ~1 s of traffic
+# A virtual bus drops frames under bursts (docs/virtual-can.md, "Loss on udp_multicast"): room for ~1 s of traffic.
+UDP_RECEIVE_BUFFER = 1 << 21
 
 
 @dataclass
