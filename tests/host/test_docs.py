@@ -1,5 +1,7 @@
-"""The documentation stays true: docs/arm-file.md shows the shipped prototype, and
-every command on docs/cli.md prints what the page says it prints."""
+"""The documentation stays true: docs/arm-file.md shows the shipped prototype, every command on
+docs/cli.md prints what the page says it prints, and the repository stands alone: its files cite
+only its own files (and the docs pages and headings they cite exist) and the thesis, never a file
+or a path of some machine outside the tree."""
 
 from __future__ import annotations
 
@@ -15,7 +17,8 @@ import yaml
 
 from cdra import arm_file
 
-DOCS = Path(__file__).resolve().parents[2] / "docs"
+REPO = Path(__file__).resolve().parents[2]
+DOCS = REPO / "docs"
 NUMBER = re.compile(r"([-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?)")
 
 
@@ -96,3 +99,69 @@ def test_cli_page_examples_print_what_the_page_shows() -> None:
 def test_pages_exist_and_name_the_units(page: str) -> None:
     text = (DOCS / page).read_text()
     assert "mm" in text and "rad" in text
+
+
+# What no tracked file may cite: a notes file, a shared folder outside the tree, or an absolute path of
+# a build machine (the home folders, root's, a workspace). Runtime defaults such as /tmp/cdra-sim-UID
+# are not citations and are not matched. (The character classes keep these patterns from matching the
+# text of this file.)
+NOTES_FILE = re.compile(r"\bnotes[.]md\b")
+SHARED_FOLDER = re.compile(r"(?<![\w.-])shared[/]")
+MACHINE_PATH = re.compile(r"(?<![\w.~-])/(?:work|root|home|Users)[/]")
+DOCS_PAGE = re.compile(r"\bdocs/[a-z0-9-]+[.]md\b")
+# `docs/PAGE.md, "Heading"`: how comments cite a section of a page (kept on one line).
+DOCS_HEADING = re.compile(r"\b(docs/[a-z0-9-]+[.]md)`?,\s*\"([^\"\n]+)\"")
+
+
+def tracked_text_files() -> dict[str, list[str]]:
+    """The lines of every file `git ls-files` lists (so nothing under .git), but binary files."""
+    if not (REPO / ".git").exists():
+        pytest.skip("not a git checkout: no tracked files to check")
+    listing = subprocess.run(["git", "-C", str(REPO), "ls-files", "-z"], capture_output=True, check=True)
+    files: dict[str, list[str]] = {}
+    for name in filter(None, listing.stdout.decode().split("\0")):
+        path = REPO / name
+        if not path.is_file():
+            continue  # deleted in the work tree, or a submodule
+        data = path.read_bytes()
+        if b"\0" not in data:
+            files[name] = data.decode("utf-8", errors="replace").splitlines()
+    assert "tests/host/test_docs.py" in files and "docs/conventions.md" in files, "git ls-files found too little"
+    return files
+
+
+def markdown_headings(path: Path) -> set[str]:
+    text = re.sub(r"^```.*?^```", "", path.read_text(), flags=re.S | re.M)  # not the comments of code blocks
+    return {heading.strip() for heading in re.findall(r"^#+ (.+)$", text, flags=re.M)}
+
+
+def test_no_file_cites_anything_outside_the_repository() -> None:
+    files = tracked_text_files()
+    patterns = {"a notes file": NOTES_FILE, "an absolute path of a machine": MACHINE_PATH}
+    if not any("shared" in Path(name).parts[:-1] for name in files):
+        patterns["a shared folder outside the tree"] = SHARED_FOLDER
+    found = []
+    for name, lines in files.items():
+        for number, line in enumerate(lines, 1):
+            kinds = [kind for kind, pattern in patterns.items() if pattern.search(line)]
+            if kinds:
+                found.append(f"{name}:{number}: {', '.join(kinds)}: {line.strip()}")
+    assert not found, "cite the repository's docs/ and the thesis (by section) instead:\n" + "\n".join(found)
+
+
+def test_cited_docs_pages_and_headings_exist() -> None:
+    files = tracked_text_files()
+    missing = []
+    cited = 0
+    for name, lines in files.items():
+        for number, line in enumerate(lines, 1):
+            for page in DOCS_PAGE.findall(line):
+                cited += 1
+                if not (REPO / page).is_file():
+                    missing.append(f"{name}:{number}: no page {page}")
+            for page, heading in DOCS_HEADING.findall(line):
+                path = REPO / page
+                if path.is_file() and heading not in markdown_headings(path):
+                    missing.append(f"{name}:{number}: {page} has no heading {heading!r}")
+    assert cited > 0
+    assert not missing, "\n".join(missing)
