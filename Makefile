@@ -47,7 +47,7 @@ SETUP_STAMP := $(VENV)/.cdra-setup
 SETUP_INPUTS := tools/setup/debian-packages.txt $(wildcard tools/setup/*.sh) \
   $(wildcard */pyproject.toml) $(SETUP_HOOKS)
 
-.PHONY: help setup test build ctest cross pytest hil lint format bench clean
+.PHONY: help setup demo test build ctest cross pytest hil lint format bench clean
 
 help: ## list the targets
 	@grep -E '^[a-z]+:.*## ' $(MAKEFILE_LIST) | sed -E 's/^([a-z]+):.*## /  \1\t/' | expand -t 12
@@ -60,6 +60,13 @@ setup: ## install everything on a fresh Debian 12 machine, Python into .venv (id
 
 $(SETUP_STAMP): $(SETUP_INPUTS)
 	$(MAKE) setup
+
+# The main job: until the calibration session lands, the simulated arm driven
+# through the CLI (tools/demo).
+demo: $(SETUP_STAMP) ## set up if needed, then drive the simulated arm end to end through the CLI
+	$(CMAKE_CONFIGURE)
+	cmake --build $(BUILD) --target cdra-sim
+	CDRA_SIM=$(HIL_SIM) tools/demo
 
 test: $(SETUP_STAMP) lint build ctest cross pytest hil ## build and run every test; stops at the first failure
 
@@ -90,13 +97,18 @@ hil: build ## HIL tests: the sims on udp_multicast here, then on SocketCAN vcan0
 	CDRA_SIM=$(HIL_SIM) RUN_VCAN_ENV="CDRA_SIM $${RUN_VCAN_ENV:-}" tests/vm/run-vcan --timeout 1500 -- \
 	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/hil -k socketcan
 
-lint: $(SETUP_STAMP) ## check the Python with ruff (lint and format)
+# The C++ of the repository: every tracked header and source (.clang-format).
+CXX_SOURCES = git ls-files -z -- '*.h' '*.cc'
+
+lint: $(SETUP_STAMP) ## check the Python with ruff (lint and format) and the C++ with clang-format
 	$(PYTHON) -m ruff check .
 	$(PYTHON) -m ruff format --check .
+	$(CXX_SOURCES) | xargs -0 clang-format --dry-run --Werror
 
-format: $(SETUP_STAMP) ## reformat the Python with ruff and apply its safe fixes
+format: $(SETUP_STAMP) ## reformat the Python with ruff (and its safe fixes) and the C++ with clang-format
 	$(PYTHON) -m ruff format .
 	$(PYTHON) -m ruff check --fix .
+	$(CXX_SOURCES) | xargs -0 clang-format -i
 
 bench: $(SETUP_STAMP) ## time ours against the peers (not part of test); prints a table, writes build/bench.json
 	cmake -S bench -B $(BUILD)/bench -G Ninja -DCMAKE_BUILD_TYPE=Release --log-level=WARNING -DPython3_EXECUTABLE=$(PYTHON)
