@@ -149,8 +149,7 @@ int Run(const Inputs& in, int repeats) {
           return closed;
         },
         &positive);
-    Report("tension_closure", s, static_cast<int>(in.closure.size()),
-           positive);
+    Report("tension_closure", s, static_cast<int>(in.closure.size()), positive);
   }
   return 0;
 }

@@ -43,18 +43,20 @@ void BindCableKinematics(nb::module_& m) {
   m.def(
       "jacobian_rate",
       [](const ModuleGeometryD& g, const MatX& r, const VecX& omega) {
-        return ToMatX(core::JacobianRate(g, core::ComputeCables(g, ToRotation(r)),
-                                         ToVec3(omega, "omega")));
+        return ToMatX(core::JacobianRate(
+            g, core::ComputeCables(g, ToRotation(r)), ToVec3(omega, "omega")));
       },
       nb::arg("module"), nb::arg("rotation"), nb::arg("omega"),
       "dJ_//,dt (3.22) at angular velocity omega (base axes, rad/s), m x n.");
   m.def(
       "structure_matrix",
       [](const ModuleGeometryD& g, const MatX& r) {
-        return ToMatX(core::Structure(g, core::ComputeCables(g, ToRotation(r))));
+        return ToMatX(
+            core::Structure(g, core::ComputeCables(g, ToRotation(r))));
       },
       nb::arg("module"), nb::arg("rotation"),
-      "The cable structure matrix A = -J_//^T (4.1-4.2), n x m, columns l_i x p_i.");
+      "The cable structure matrix A = -J_//^T (4.1-4.2), n x m, columns l_i x "
+      "p_i.");
 }
 
 }  // namespace cdra::host

@@ -30,7 +30,8 @@ using ArmFkResultD = core::ArmFkResult<double>;
 MatX RotationOut(const core::Mat3<double>& r) { return r; }
 
 core::Mat3<double> GuessOrIdentity(const std::optional<MatX>& guess) {
-  return guess ? ToRotation(*guess, "initial_guess") : core::Mat3<double>::Identity();
+  return guess ? ToRotation(*guess, "initial_guess")
+               : core::Mat3<double>::Identity();
 }
 
 // The core reports kBadInput for a wrong count or a non-finite length; only
@@ -42,34 +43,44 @@ core::CableVector<double> ToLengths(const VecX& lengths) {
 }
 
 void BindResults(nb::module_& m) {
-  nb::enum_<core::FkStatus>(m, "FkStatus", "Outcome of a forward-kinematics solve (fk_result.h).")
+  nb::enum_<core::FkStatus>(
+      m, "FkStatus", "Outcome of a forward-kinematics solve (fk_result.h).")
       .value("OK", core::FkStatus::kOk)
       .value("NO_SOLUTION", core::FkStatus::kNoSolution)
       .value("NOT_CONVERGED", core::FkStatus::kNotConverged)
       .value("BAD_INPUT", core::FkStatus::kBadInput);
   m.def(
-      "fk_status_text", [](core::FkStatus s) { return std::string(core::ToString(s)); },
+      "fk_status_text",
+      [](core::FkStatus s) { return std::string(core::ToString(s)); },
       nb::arg("status"), "A human sentence for an FK status.");
 
-  nb::class_<ModuleFkResultD>(m, "ModuleFkResult", "FK of one module (fk_result.h).")
+  nb::class_<ModuleFkResultD>(m, "ModuleFkResult",
+                              "FK of one module (fk_result.h).")
       .def_ro("status", &ModuleFkResultD::status)
-      .def_prop_ro("rotation", [](const ModuleFkResultD& r) { return RotationOut(r.rotation); })
-      .def_ro("residual", &ModuleFkResultD::residual, "max_i |l_i(R) - l_i| over all m cables, mm")
+      .def_prop_ro(
+          "rotation",
+          [](const ModuleFkResultD& r) { return RotationOut(r.rotation); })
+      .def_ro("residual", &ModuleFkResultD::residual,
+              "max_i |l_i(R) - l_i| over all m cables, mm")
       .def_ro("tension_closed", &ModuleFkResultD::tension_closed)
       .def_ro("candidates", &ModuleFkResultD::candidates)
       .def_ro("iterations", &ModuleFkResultD::iterations);
 
   nb::class_<ArmFkResultD>(m, "ArmFkResult", "FK of the arm (arm_fk.h).")
       .def_ro("status", &ArmFkResultD::status, "the worst module's status")
-      .def_prop_ro("tool_pose", [](const ArmFkResultD& r) { return ToMatX(r.tool_pose.Matrix()); })
-      .def_prop_ro("rotations",
-                   [](const ArmFkResultD& r) {
-                     std::vector<MatX> out;
-                     for (const auto& rot : r.rotation) out.push_back(RotationOut(rot));
-                     return out;
-                   },
-                   "R_OS, R_SE, R_EW (NaN for a module without a pose)")
-      .def_ro("residual", &ArmFkResultD::residual, "max over the modules' residuals, mm")
+      .def_prop_ro(
+          "tool_pose",
+          [](const ArmFkResultD& r) { return ToMatX(r.tool_pose.Matrix()); })
+      .def_prop_ro(
+          "rotations",
+          [](const ArmFkResultD& r) {
+            std::vector<MatX> out;
+            for (const auto& rot : r.rotation) out.push_back(RotationOut(rot));
+            return out;
+          },
+          "R_OS, R_SE, R_EW (NaN for a module without a pose)")
+      .def_ro("residual", &ArmFkResultD::residual,
+              "max over the modules' residuals, mm")
       .def_ro("tension_closed", &ArmFkResultD::tension_closed);
 }
 
@@ -79,39 +90,49 @@ void BindForwardKinematics(nb::module_& m) {
   BindResults(m);
   m.def(
       "module_fk",
-      [](const ModuleGeometryD& g, const VecX& lengths, const std::optional<MatX>& guess) {
-        return core::SolveModuleFk(g, ToLengths(lengths), GuessOrIdentity(guess));
+      [](const ModuleGeometryD& g, const VecX& lengths,
+         const std::optional<MatX>& guess) {
+        return core::SolveModuleFk(g, ToLengths(lengths),
+                                   GuessOrIdentity(guess));
       },
-      nb::arg("module"), nb::arg("lengths"), nb::arg("initial_guess") = nb::none(),
-      "FK of one module by the best method its geometry allows (module_fk.h); initial_guess "
+      nb::arg("module"), nb::arg("lengths"),
+      nb::arg("initial_guess") = nb::none(),
+      "FK of one module by the best method its geometry allows (module_fk.h); "
+      "initial_guess "
       "(default identity) is used only by the numeric path.");
   m.def(
       "revolute_fk",
       [](const ModuleGeometryD& g, const VecX& lengths) {
-        Require(g.type == core::JointType::kRevolute, "revolute_fk: needs a revolute module");
+        Require(g.type == core::JointType::kRevolute,
+                "revolute_fk: needs a revolute module");
         return core::SolveRevoluteFk(g, ToLengths(lengths));
       },
-      nb::arg("module"), nb::arg("lengths"), "The 1-DOF closed form (3.14-3.18).");
+      nb::arg("module"), nb::arg("lengths"),
+      "The 1-DOF closed form (3.14-3.18).");
   m.def(
       "tetrahedron_fk",
       [](const ModuleGeometryD& g, const VecX& lengths) {
         return core::SolveTetrahedronFk(g, ToLengths(lengths));
       },
       nb::arg("module"), nb::arg("lengths"),
-      "The tetrahedron closed form (3.24-3.30); BAD_INPUT if the module has no such plan.");
+      "The tetrahedron closed form (3.24-3.30); BAD_INPUT if the module has no "
+      "such plan.");
   m.def(
       "supports_tetrahedron_fk",
-      [](const ModuleGeometryD& g) { return core::SupportsTetrahedronFk(g); }, nb::arg("module"),
-      "Whether the module's cables share platform points pairwise as the closed form needs.");
+      [](const ModuleGeometryD& g) { return core::SupportsTetrahedronFk(g); },
+      nb::arg("module"),
+      "Whether the module's cables share platform points pairwise as the "
+      "closed form needs.");
   m.def(
       "numeric_fk",
-      [](const ModuleGeometryD& g, const VecX& lengths, const std::optional<MatX>& guess,
-         int max_iterations) {
+      [](const ModuleGeometryD& g, const VecX& lengths,
+         const std::optional<MatX>& guess, int max_iterations) {
         Require(max_iterations >= 1, "max_iterations: must be at least 1");
-        return core::SolveNumericFk(g, ToLengths(lengths), GuessOrIdentity(guess),
-                                    max_iterations);
+        return core::SolveNumericFk(g, ToLengths(lengths),
+                                    GuessOrIdentity(guess), max_iterations);
       },
-      nb::arg("module"), nb::arg("lengths"), nb::arg("initial_guess") = nb::none(),
+      nb::arg("module"), nb::arg("lengths"),
+      nb::arg("initial_guess") = nb::none(),
       nb::arg("max_iterations") = core::kNumericFkMaxIterations,
       "Levenberg-Marquardt FK on SO(3) from initial_guess (fk_numeric.h).");
   m.def(
@@ -128,13 +149,17 @@ void BindForwardKinematics(nb::module_& m) {
         }
         if (guesses) {
           Require(guesses->size() == core::kModuleCount,
-                  "initial_guesses: expected three rotations (shoulder, elbow, wrist)");
-          for (int k = 0; k < core::kModuleCount; ++k) g[k] = ToRotation((*guesses)[k], "initial_guess");
+                  "initial_guesses: expected three rotations (shoulder, elbow, "
+                  "wrist)");
+          for (int k = 0; k < core::kModuleCount; ++k)
+            g[k] = ToRotation((*guesses)[k], "initial_guess");
         }
         return core::SolveArmFk(a, l, g);
       },
-      nb::arg("arm"), nb::arg("lengths"), nb::arg("initial_guesses") = nb::none(),
-      "FK of the arm (arm_fk.h): each module from its own lengths, then the chain (3.35).");
+      nb::arg("arm"), nb::arg("lengths"),
+      nb::arg("initial_guesses") = nb::none(),
+      "FK of the arm (arm_fk.h): each module from its own lengths, then the "
+      "chain (3.35).");
 }
 
 }  // namespace cdra::host

@@ -14,13 +14,19 @@ namespace cdra::host {
 void BindModuleJoints(nb::module_& m) {
   m.def(
       "module_joints",
-      [](const ModuleGeometryD& g, const MatX& r) { return VecX(core::ModuleJoints(g, ToRotation(r))); },
+      [](const ModuleGeometryD& g, const MatX& r) {
+        return VecX(core::ModuleJoints(g, ToRotation(r)));
+      },
       nb::arg("module"), nb::arg("rotation"),
-      "Joint coordinates of a platform orientation: alpha of Ry(alpha), or (phi, theta, sigma).");
+      "Joint coordinates of a platform orientation: alpha of Ry(alpha), or "
+      "(phi, theta, sigma).");
   m.def(
       "manipulability",
-      [](const ModuleGeometryD& g, const MatX& r) { return core::Manipulability(g, ToRotation(r)); },
-      nb::arg("module"), nb::arg("rotation"), "m_J = sqrt(det(J^T J)) (3.42), J = J_// (3.21), mm.");
+      [](const ModuleGeometryD& g, const MatX& r) {
+        return core::Manipulability(g, ToRotation(r));
+      },
+      nb::arg("module"), nb::arg("rotation"),
+      "m_J = sqrt(det(J^T J)) (3.42), J = J_// (3.21), mm.");
 }
 
 }  // namespace cdra::host

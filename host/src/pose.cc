@@ -20,7 +20,8 @@ using Mat3d = Eigen::Matrix3d;
 // (nearest rotation, ||R^T R - I||_F, det R).
 std::tuple<Mat3d, double, double> NearestRotation(const Mat3d& r) {
   const double err = (r.transpose() * r - Mat3d::Identity()).norm();
-  const Eigen::JacobiSVD<Mat3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Mat3d> svd(r,
+                                    Eigen::ComputeFullU | Eigen::ComputeFullV);
   return {svd.matrixU() * svd.matrixV().transpose(), err, r.determinant()};
 }
 

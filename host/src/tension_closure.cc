@@ -13,17 +13,22 @@
 namespace cdra::host {
 
 void BindTensionClosure(nb::module_& m) {
-  nb::enum_<core::ClosureVerdict>(m, "ClosureVerdict", "Verdict of the §4.3.3 tension-closure test.")
+  nb::enum_<core::ClosureVerdict>(m, "ClosureVerdict",
+                                  "Verdict of the §4.3.3 tension-closure test.")
       .value("CLOSED", core::ClosureVerdict::kClosed)
       .value("TOO_FEW_CABLES", core::ClosureVerdict::kTooFewCables)
       .value("RANK_DEFICIENT", core::ClosureVerdict::kRankDeficient)
-      .value("SUPPORTING_HYPERPLANE", core::ClosureVerdict::kSupportingHyperplane);
+      .value("SUPPORTING_HYPERPLANE",
+             core::ClosureVerdict::kSupportingHyperplane);
   m.def(
-      "tension_closure", [](const MatX& a) { return core::TensionClosure(ToStructure(a)); },
+      "tension_closure",
+      [](const MatX& a) { return core::TensionClosure(ToStructure(a)); },
       nb::arg("structure_matrix"),
-      "Tension-closure verdict of a structure matrix A (n x m, n in {1, 3}) by §4.3.3.");
+      "Tension-closure verdict of a structure matrix A (n x m, n in {1, 3}) by "
+      "§4.3.3.");
   m.def(
-      "verdict_text", [](core::ClosureVerdict v) { return std::string(core::ToString(v)); },
+      "verdict_text",
+      [](core::ClosureVerdict v) { return std::string(core::ToString(v)); },
       nb::arg("verdict"), "A human sentence for a verdict.");
   m.def(
       "induced_dots",
@@ -35,7 +40,8 @@ void BindTensionClosure(nb::module_& m) {
         return VecX(core::InducedDots(s, j, k));
       },
       nb::arg("structure_matrix"), nb::arg("j"), nb::arg("k"),
-      "w = {v . a_q, q != j, k} with v = a_j x a_k (§4.3.3 step 2, Table 4.1).");
+      "w = {v . a_q, q != j, k} with v = a_j x a_k (§4.3.3 step 2, Table "
+      "4.1).");
 }
 
 }  // namespace cdra::host

@@ -49,7 +49,8 @@ double ToolError(const RigidTransform<T>& a, const RigidTransform<T>& b) {
   double worst = static_cast<double>((a.p - b.p).norm());
   const Mat3<T> d = a.R - b.R;
   for (int i = 0; i < 3; ++i) {
-    worst = std::max(worst, static_cast<double>((a.p - b.p + T(100) * d.col(i)).norm()));
+    worst = std::max(
+        worst, static_cast<double>((a.p - b.p + T(100) * d.col(i)).norm()));
   }
   return worst;
 }
@@ -63,8 +64,8 @@ TYPED_TEST(ArmFkTest, RoundTripsOnRandomFeasibleConfigurations) {
     const ArmSample<T> s = RandomArm<T>(arm_d, &rng);
     const ArmFkResult<T> fk = SolveArmFk(arm, s.lengths);
     ASSERT_EQ(fk.status, FkStatus::kOk);
-    const RigidTransform<T> expected =
-        ToolPose(arm, s.rotation[kShoulder], s.rotation[kElbow], s.rotation[kWrist]);
+    const RigidTransform<T> expected = ToolPose(
+        arm, s.rotation[kShoulder], s.rotation[kElbow], s.rotation[kWrist]);
     // The tool sits up to ~575 mm from the shoulder: module rotation errors
     // at the round-trip bound grow by that lever.
     EXPECT_LT(ToolError(fk.tool_pose, expected), 10 * RoundTripTol<T>());
@@ -86,9 +87,10 @@ TYPED_TEST(ArmFkTest, ResidualIsTheWorstModule) {
   s.lengths[kWrist] = AddNoise(s.lengths[kWrist], 0.2, &rng);
   const ArmFkResult<T> fk = SolveArmFk(arm, s.lengths);
   ASSERT_EQ(fk.status, FkStatus::kOk);
-  const ModuleFkResult<T> wrist =
-      SolveModuleFk(arm.module[kWrist], s.lengths[kWrist], Mat3<T>(Mat3<T>::Identity()));
-  EXPECT_EQ(static_cast<double>(fk.residual), static_cast<double>(wrist.residual));
+  const ModuleFkResult<T> wrist = SolveModuleFk(
+      arm.module[kWrist], s.lengths[kWrist], Mat3<T>(Mat3<T>::Identity()));
+  EXPECT_EQ(static_cast<double>(fk.residual),
+            static_cast<double>(wrist.residual));
   EXPECT_GT(static_cast<double>(fk.residual), 0.01);
 }
 
@@ -116,10 +118,14 @@ TYPED_TEST(ArmFkTest, AModuleWithoutAPoseSpoilsTheArm) {
 }
 
 TEST(ArmFkStatus, WorstModuleWins) {
-  EXPECT_EQ(WorseStatus(FkStatus::kOk, FkStatus::kNotConverged), FkStatus::kNotConverged);
-  EXPECT_EQ(WorseStatus(FkStatus::kNoSolution, FkStatus::kNotConverged), FkStatus::kNoSolution);
-  EXPECT_EQ(WorseStatus(FkStatus::kNotConverged, FkStatus::kNoSolution), FkStatus::kNoSolution);
-  EXPECT_EQ(WorseStatus(FkStatus::kNoSolution, FkStatus::kBadInput), FkStatus::kBadInput);
+  EXPECT_EQ(WorseStatus(FkStatus::kOk, FkStatus::kNotConverged),
+            FkStatus::kNotConverged);
+  EXPECT_EQ(WorseStatus(FkStatus::kNoSolution, FkStatus::kNotConverged),
+            FkStatus::kNoSolution);
+  EXPECT_EQ(WorseStatus(FkStatus::kNotConverged, FkStatus::kNoSolution),
+            FkStatus::kNoSolution);
+  EXPECT_EQ(WorseStatus(FkStatus::kNoSolution, FkStatus::kBadInput),
+            FkStatus::kBadInput);
   EXPECT_EQ(WorseStatus(FkStatus::kOk, FkStatus::kOk), FkStatus::kOk);
 }
 

@@ -9,8 +9,9 @@
 namespace cdra::core::test {
 inline int eigen_assert_failures = 0;
 }  // namespace cdra::core::test
-#define eigen_assert(x) \
-  ((x) ? static_cast<void>(0) : static_cast<void>(++::cdra::core::test::eigen_assert_failures))
+#define eigen_assert(x)       \
+  ((x) ? static_cast<void>(0) \
+       : static_cast<void>(++::cdra::core::test::eigen_assert_failures))
 
 #include "cdra/core/arm_ik.h"
 
@@ -38,9 +39,10 @@ using generated::Table31Row;
 template <typename T>
 RigidTransform<T> TablePose(const Table31Row& row) {
   Mat3<double> r;
-  r << row.pose[0], row.pose[1], row.pose[2], row.pose[4], row.pose[5], row.pose[6],
-      row.pose[8], row.pose[9], row.pose[10];
-  const Eigen::JacobiSVD<Mat3<double>> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  r << row.pose[0], row.pose[1], row.pose[2], row.pose[4], row.pose[5],
+      row.pose[6], row.pose[8], row.pose[9], row.pose[10];
+  const Eigen::JacobiSVD<Mat3<double>> svd(
+      r, Eigen::ComputeFullU | Eigen::ComputeFullV);
   RigidTransform<double> x;
   x.R = svd.matrixU() * svd.matrixV().transpose();
   x.p = Vec3<double>(row.pose[3], row.pose[7], row.pose[11]);
@@ -53,14 +55,16 @@ double MaxLengthError(const ArmIkResult<T>& r, const Table31Row& row) {
   int k = 0;
   for (int i = 0; i < kModuleCount; ++i) {
     for (int j = 0; j < r.lengths[i].size(); ++j) {
-      e = std::max(e, std::abs(static_cast<double>(r.lengths[i](j)) - row.lengths[k++]));
+      e = std::max(
+          e, std::abs(static_cast<double>(r.lengths[i](j)) - row.lengths[k++]));
     }
   }
   return k == 14 ? e : 1e9;
 }
 
 template <typename T>
-ArmIkResult<T> FixedAngleIk(const ArmGeometry<T>& arm, const RigidTransform<T>& pose, T theta) {
+ArmIkResult<T> FixedAngleIk(const ArmGeometry<T>& arm,
+                            const RigidTransform<T>& pose, T theta) {
   ArmIkOptions<T> options;
   options.optimise = false;
   options.theta_os2 = theta;
@@ -74,7 +78,9 @@ T MatchTableAngle(const ArmGeometry<T>& arm, const RigidTransform<T>& pose,
                   const Table31Row& row) {
   constexpr int kSweep = 3600;
   const T step = T(2) * Pi<T>() / T(kSweep);
-  const auto error = [&](T theta) { return MaxLengthError(FixedAngleIk(arm, pose, theta), row); };
+  const auto error = [&](T theta) {
+    return MaxLengthError(FixedAngleIk(arm, pose, theta), row);
+  };
   int best = 0;
   for (int k = 1; k < kSweep; ++k) {
     if (error(step * T(k)) < error(step * T(best))) best = k;
@@ -98,7 +104,8 @@ class ArmIkTest : public ::testing::Test {
 
   // Random joints within the limits, kept only where all three modules are
   // tension-closed.
-  void RandomFeasibleRotations(const ArmGeometry<T>& arm, Mat3<T> (&r)[kModuleCount]) {
+  void RandomFeasibleRotations(const ArmGeometry<T>& arm,
+                               Mat3<T> (&r)[kModuleCount]) {
     const T deg = Pi<T>() / T(180);
     for (;;) {
       r[kShoulder] = TiltTorsionRotation(
@@ -117,7 +124,9 @@ class ArmIkTest : public ::testing::Test {
       if (ok) return;
     }
   }
-  T Uniform(T lo, T hi) { return std::uniform_real_distribution<T>(lo, hi)(rng_); }
+  T Uniform(T lo, T hi) {
+    return std::uniform_real_distribution<T>(lo, hi)(rng_);
+  }
 
   void ExpectPoseNear(const RigidTransform<T>& a, const RigidTransform<T>& b) {
     EXPECT_LT((a.p - b.p).norm(), PoseTol());
@@ -139,7 +148,8 @@ TYPED_TEST(ArmIkTest, ReproducesTable31) {
   const ArmGeometry<T> arm = generated::PrototypeArm<T>();
   for (const Table31Row& row : kTable31) {
     const RigidTransform<T> pose = TablePose<T>(row);
-    const ArmIkResult<T> table = FixedAngleIk(arm, pose, MatchTableAngle(arm, pose, row));
+    const ArmIkResult<T> table =
+        FixedAngleIk(arm, pose, MatchTableAngle(arm, pose, row));
     ASSERT_EQ(table.status, IkStatus::kOk);
     EXPECT_LT(MaxLengthError(table, row), 0.15);
     EXPECT_TRUE(table.feasible) << table.reasons;
@@ -149,8 +159,9 @@ TYPED_TEST(ArmIkTest, ReproducesTable31) {
     EXPECT_GE(best.manipulability, table.manipulability);
     // The largest gap, posture (ii)'s, is about 2 % (docs/conventions.md).
     EXPECT_LT(best.manipulability, T(1.03) * table.manipulability);
-    this->ExpectPoseNear(ToolPose(arm, best.rotation[0], best.rotation[1], best.rotation[2]),
-                         pose);
+    this->ExpectPoseNear(
+        ToolPose(arm, best.rotation[0], best.rotation[1], best.rotation[2]),
+        pose);
   }
 }
 
@@ -165,7 +176,8 @@ TYPED_TEST(ArmIkTest, ForwardChainOfSolutionReproducesRandomPoses) {
     const RigidTransform<T> pose = ToolPose(arm, r[0], r[1], r[2]);
     const ArmIkResult<T> ik = SolveArmIk(arm, pose);
     ASSERT_EQ(ik.status, IkStatus::kOk);
-    this->ExpectPoseNear(ToolPose(arm, ik.rotation[0], ik.rotation[1], ik.rotation[2]), pose);
+    this->ExpectPoseNear(
+        ToolPose(arm, ik.rotation[0], ik.rotation[1], ik.rotation[2]), pose);
     EXPECT_EQ(ik.feasible, ik.reasons == 0);
     EXPECT_GE(ik.theta_os2, T(0));
     EXPECT_LT(ik.theta_os2, T(2) * Pi<T>());
@@ -189,12 +201,14 @@ TYPED_TEST(ArmIkTest, GivenAngleRecoversThePosture) {
     const Vec3<T> sw = (pose * arm.tool.Inverse()).p - arm.mount[kShoulder].p;
     const Vec3<T> w = LogSo3<T>(r[kShoulder] * r_os1.transpose());
     EXPECT_LT(w.cross(sw).norm(), tol * sw.norm());  // a turn about S->W
-    const ArmIkResult<T> ik = FixedAngleIk(arm, pose, T(w.dot(sw.normalized())));
+    const ArmIkResult<T> ik =
+        FixedAngleIk(arm, pose, T(w.dot(sw.normalized())));
     for (int i = 0; i < kModuleCount; ++i) {
       const JointVector<T> q = ModuleJoints(arm.module[i], r[i]);
       const CableVector<T> lengths = CableLengths(arm.module[i], r[i]);
       EXPECT_LT((ik.rotation[i] - r[i]).norm(), tol);
-      for (int j = 0; j < lengths.size(); ++j) EXPECT_NEAR(ik.lengths[i](j), lengths(j), tol);
+      for (int j = 0; j < lengths.size(); ++j)
+        EXPECT_NEAR(ik.lengths[i](j), lengths(j), tol);
       if (i == kElbow) {
         EXPECT_NEAR(ik.joints.elbow, q(0), tol);
       }
@@ -217,9 +231,11 @@ TYPED_TEST(ArmIkTest, OptimisedAngleIsALocalMaximum) {
     const ArmIkResult<T> best = SolveArmIk(arm, pose);
     if (!best.feasible) continue;
     for (int j = -50; j <= 50; ++j) {
-      const ArmIkResult<T> near = FixedAngleIk(arm, pose, best.theta_os2 + T(j) * deg / T(50));
+      const ArmIkResult<T> near =
+          FixedAngleIk(arm, pose, best.theta_os2 + T(j) * deg / T(50));
       const bool shoulder_wrist_ok =
-          (near.reasons & ~static_cast<uint32_t>(kElbowLimits | kElbowClosure)) == 0;
+          (near.reasons &
+           ~static_cast<uint32_t>(kElbowLimits | kElbowClosure)) == 0;
       if (shoulder_wrist_ok) {
         EXPECT_LE(near.manipulability, best.manipulability * (T(1) + rel)) << j;
       }
@@ -232,7 +248,8 @@ TYPED_TEST(ArmIkTest, OptimisedAngleIsALocalMaximum) {
 TYPED_TEST(ArmIkTest, RotatedMountsRoundTrip) {
   using T = TypeParam;
   ArmGeometry<T> arm = generated::PrototypeArm<T>();
-  arm.mount[kShoulder].R = TiltTorsionRotation(Vec3<T>(T(0.3), T(0.2), T(-0.1)));
+  arm.mount[kShoulder].R =
+      TiltTorsionRotation(Vec3<T>(T(0.3), T(0.2), T(-0.1)));
   arm.mount[kElbow].R = TiltTorsionRotation(Vec3<T>(T(-0.5), T(0.15), T(0.4)));
   arm.mount[kElbow].p += Vec3<T>(T(12), T(-7), T(0));
   arm.mount[kWrist].R = TiltTorsionRotation(Vec3<T>(T(1.0), T(0.1), T(0.2)));
@@ -249,7 +266,8 @@ TYPED_TEST(ArmIkTest, RotatedMountsRoundTrip) {
       options.theta_os2 = T(1.3);
       const ArmIkResult<T> ik = SolveArmIk(arm, pose, options);
       ASSERT_EQ(ik.status, IkStatus::kOk);
-      this->ExpectPoseNear(ToolPose(arm, ik.rotation[0], ik.rotation[1], ik.rotation[2]), pose);
+      this->ExpectPoseNear(
+          ToolPose(arm, ik.rotation[0], ik.rotation[1], ik.rotation[2]), pose);
     }
   }
 }
@@ -324,7 +342,8 @@ TYPED_TEST(ArmIkTest, GivenAngleIsKeptAndSamplesAreHonoured) {
     options.samples = samples;
     const ArmIkResult<T> ik = SolveArmIk(arm, pose, options);
     ASSERT_EQ(ik.status, IkStatus::kOk) << samples;
-    this->ExpectPoseNear(ToolPose(arm, ik.rotation[0], ik.rotation[1], ik.rotation[2]), pose);
+    this->ExpectPoseNear(
+        ToolPose(arm, ik.rotation[0], ik.rotation[1], ik.rotation[2]), pose);
   }
 }
 

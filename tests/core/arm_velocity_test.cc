@@ -28,7 +28,8 @@ auto D1(const F& f, double h) -> decltype(f(0.0)) {
 template <typename F>
 auto D2(const F& f, double h) -> decltype(f(0.0)) {
   using R = decltype(f(0.0));
-  const R d = (16 * (f(h) + f(-h)) - (f(2 * h) + f(-2 * h)) - 30 * f(0.0)) / (12 * h * h);
+  const R d = (16 * (f(h) + f(-h)) - (f(2 * h) + f(-2 * h)) - 30 * f(0.0)) /
+              (12 * h * h);
   return d;
 }
 
@@ -37,7 +38,9 @@ auto D2(const F& f, double h) -> decltype(f(0.0)) {
 struct Trajectory {
   Vec3<double> q0[kModuleCount], q1[kModuleCount], q2[kModuleCount];
 
-  Vec3<double> Joints(int i, double t) const { return q0[i] + q1[i] * t + q2[i] * (t * t / 2); }
+  Vec3<double> Joints(int i, double t) const {
+    return q0[i] + q1[i] * t + q2[i] * (t * t / 2);
+  }
   Vec3<double> Rates(int i, double t) const { return q1[i] + q2[i] * t; }
 
   Mat3<double> Rotation(int i, double t) const {
@@ -58,7 +61,8 @@ struct Trajectory {
     return CableLengths<double>(arm.module[i], Rotation(i, t));
   }
   RigidTransform<double> Pose(const ArmD& arm, double t) const {
-    return ToolPose<double>(arm, Rotation(kShoulder, t), Rotation(kElbow, t), Rotation(kWrist, t));
+    return ToolPose<double>(arm, Rotation(kShoulder, t), Rotation(kElbow, t),
+                            Rotation(kWrist, t));
   }
 };
 
@@ -69,7 +73,8 @@ class ArmVelocityTest : public ::testing::Test {
   static double Tol() { return std::is_same_v<T, float> ? 2e-4 : 1e-7; }
 
   Trajectory RandomTrajectory() {
-    std::uniform_real_distribution<double> u(-1, 1), tilt(0.3, 1.2), bend(0.3, 2.0);
+    std::uniform_real_distribution<double> u(-1, 1), tilt(0.3, 1.2),
+        bend(0.3, 2.0);
     Trajectory tr;
     for (int i = 0; i < kModuleCount; ++i) {
       tr.q0[i] = Vec3<double>(u(rng_), i == kElbow ? 0 : tilt(rng_), u(rng_));
@@ -83,7 +88,8 @@ class ArmVelocityTest : public ::testing::Test {
   static ArmD Arm(bool rotated) {
     ArmD arm = generated::PrototypeArm<double>();
     if (rotated) {
-      arm.mount[kShoulder].R = TiltTorsionRotation(Vec3<double>(0.3, 0.2, -0.1));
+      arm.mount[kShoulder].R =
+          TiltTorsionRotation(Vec3<double>(0.3, 0.2, -0.1));
       arm.mount[kElbow].R = TiltTorsionRotation(Vec3<double>(-0.5, 0.15, 0.4));
       arm.mount[kElbow].p += Vec3<double>(12, -7, 0);
       arm.mount[kWrist].R = TiltTorsionRotation(Vec3<double>(1.0, 0.1, 0.2));
@@ -114,18 +120,28 @@ TYPED_TEST(ArmVelocityTest, ModuleMapsMatchCableLengthDerivatives) {
     const Trajectory tr = this->RandomTrajectory();
     for (int i = 0; i < kModuleCount; ++i) {
       const auto lengths = [&](double t) { return tr.Lengths(arm, i, t); };
-      const CableVector<double> l_dot = D1(lengths, 1e-3), l_ddot = D2(lengths, 1e-3);
+      const CableVector<double> l_dot = D1(lengths, 1e-3),
+                                l_ddot = D2(lengths, 1e-3);
       const ModuleGeometry<T>& g = arm_t.module[i];
       const CableState<T> s = ComputeCables<T>(g, tr.Rotation(i, 0).cast<T>());
-      const Vec3<T> omega = tr.Omega(i, 0).cast<T>(), omega_dot = tr.OmegaDot(i, 0).cast<T>();
-      EXPECT_LT(this->RelError(CableRates(g, s, omega), l_dot), this->Tol()) << i;
-      EXPECT_LT(this->RelError(CableAccelerations(g, s, omega, omega_dot), l_ddot),
-                this->Tol()) << i;
-      const CableVector<T> l_dot_t = l_dot.cast<T>(), l_ddot_t = l_ddot.cast<T>();
-      EXPECT_LT(this->RelError(ModuleAngularVelocity(g, s, l_dot_t), tr.Omega(i, 0)),
-                this->Tol()) << i;
-      EXPECT_LT(this->RelError(ModuleAngularAcceleration(g, s, omega, l_ddot_t), tr.OmegaDot(i, 0)),
-                this->Tol()) << i;
+      const Vec3<T> omega = tr.Omega(i, 0).cast<T>(),
+                    omega_dot = tr.OmegaDot(i, 0).cast<T>();
+      EXPECT_LT(this->RelError(CableRates(g, s, omega), l_dot), this->Tol())
+          << i;
+      EXPECT_LT(
+          this->RelError(CableAccelerations(g, s, omega, omega_dot), l_ddot),
+          this->Tol())
+          << i;
+      const CableVector<T> l_dot_t = l_dot.cast<T>(),
+                           l_ddot_t = l_ddot.cast<T>();
+      EXPECT_LT(
+          this->RelError(ModuleAngularVelocity(g, s, l_dot_t), tr.Omega(i, 0)),
+          this->Tol())
+          << i;
+      EXPECT_LT(this->RelError(ModuleAngularAcceleration(g, s, omega, l_ddot_t),
+                               tr.OmegaDot(i, 0)),
+                this->Tol())
+          << i;
     }
   }
 }
@@ -138,15 +154,19 @@ TYPED_TEST(ArmVelocityTest, ToolTwistMatchesForwardChain) {
     const ArmGeometry<T> arm_t = arm.Cast<T>();
     for (int k = 0; k < 10; ++k) {
       const Trajectory tr = this->RandomTrajectory();
-      const Mat4<double> pose_dot = D1([&](double t) { return tr.Pose(arm, t).Matrix(); }, 1e-3);
-      const Vec6<double> expected = VeeSe3<double>(pose_dot * tr.Pose(arm, 0).Inverse().Matrix());
+      const Mat4<double> pose_dot =
+          D1([&](double t) { return tr.Pose(arm, t).Matrix(); }, 1e-3);
+      const Vec6<double> expected =
+          VeeSe3<double>(pose_dot * tr.Pose(arm, 0).Inverse().Matrix());
       Mat3<T> rotation[kModuleCount];
       CableVector<T> l_dot[kModuleCount];
       for (int i = 0; i < kModuleCount; ++i) {
         rotation[i] = tr.Rotation(i, 0).cast<T>();
-        l_dot[i] = D1([&](double t) { return tr.Lengths(arm, i, t); }, 1e-3).template cast<T>();
+        l_dot[i] = D1([&](double t) { return tr.Lengths(arm, i, t); }, 1e-3)
+                       .template cast<T>();
       }
-      EXPECT_LT(this->RelError(ToolTwist(arm_t, rotation, l_dot), expected), this->Tol())
+      EXPECT_LT(this->RelError(ToolTwist(arm_t, rotation, l_dot), expected),
+                this->Tol())
           << rotated;
     }
   }
@@ -162,9 +182,11 @@ CableMotion MotionAt(const ArmD& arm, const Trajectory& tr, double t) {
   CableMotion m;
   for (int i = 0; i < kModuleCount; ++i) {
     m.rotation[i] = tr.Rotation(i, t);
-    const CableState<double> s = ComputeCables<double>(arm.module[i], m.rotation[i]);
+    const CableState<double> s =
+        ComputeCables<double>(arm.module[i], m.rotation[i]);
     m.l_dot[i] = CableRates<double>(arm.module[i], s, tr.Omega(i, t));
-    m.l_ddot[i] = CableAccelerations<double>(arm.module[i], s, tr.Omega(i, t), tr.OmegaDot(i, t));
+    m.l_ddot[i] = CableAccelerations<double>(arm.module[i], s, tr.Omega(i, t),
+                                             tr.OmegaDot(i, t));
   }
   return m;
 }
@@ -191,7 +213,8 @@ TYPED_TEST(ArmVelocityTest, ToolAccelerationIsTheTwistsDerivative) {
         l_dot[i] = m.l_dot[i].cast<T>();
         l_ddot[i] = m.l_ddot[i].cast<T>();
       }
-      EXPECT_LT(this->RelError(ToolAcceleration(arm_t, rotation, l_dot, l_ddot), expected),
+      EXPECT_LT(this->RelError(ToolAcceleration(arm_t, rotation, l_dot, l_ddot),
+                               expected),
                 this->Tol())
           << rotated;
     }
@@ -215,7 +238,8 @@ TEST(ArmVelocityErratum, PrintedB9FactorTwoIsWrong) {
   };
   const Vec6<double> expected = D1(twist, 1e-3);
   const CableMotion m = MotionAt(arm, tr, 0);
-  const Vec6<double> ours = ToolAcceleration<double>(arm, m.rotation, m.l_dot, m.l_ddot);
+  const Vec6<double> ours =
+      ToolAcceleration<double>(arm, m.rotation, m.l_dot, m.l_ddot);
   // The extra term of the printed version, from the chain's frames G_i.
   using X = RigidTransform<double>;
   const X g_s = arm.mount[kShoulder];
@@ -226,9 +250,10 @@ TEST(ArmVelocityErratum, PrintedB9FactorTwoIsWrong) {
     v << Vec3<double>::Zero(), tr.Omega(i, 0);
     return Vec6<double>(Adjoint(g) * v);
   };
-  const Vec6<double> t_s = term(g_s, kShoulder), t_e = term(g_e, kElbow), t_w = term(g_w, kWrist);
-  const Vec6<double> printed =
-      ours + TwistAdjoint(t_s) * t_e + TwistAdjoint(Vec6<double>(t_s + t_e)) * t_w;
+  const Vec6<double> t_s = term(g_s, kShoulder), t_e = term(g_e, kElbow),
+                     t_w = term(g_w, kWrist);
+  const Vec6<double> printed = ours + TwistAdjoint(t_s) * t_e +
+                               TwistAdjoint(Vec6<double>(t_s + t_e)) * t_w;
   EXPECT_LT((ours - expected).norm(), 1e-7 * (1 + expected.norm()));
   EXPECT_GT((printed - expected).norm(), 1e-2 * expected.norm());
 }

@@ -33,7 +33,8 @@ TYPED_TEST_SUITE(FkNumericTest, Scalars);
 // (the previous pose of §3.1.1, a control period or more ago).
 Mat3<double> RandomTurn(double angle, std::mt19937* rng) {
   std::normal_distribution<double> n;
-  const Vec3<double> axis = Vec3<double>(n(*rng), n(*rng), n(*rng)).normalized();
+  const Vec3<double> axis =
+      Vec3<double>(n(*rng), n(*rng), n(*rng)).normalized();
   return AngleAxis<double>(axis, angle);
 }
 
@@ -91,7 +92,8 @@ TYPED_TEST(FkNumericTest, RoundTripsFromANearbyGuess) {
       const CableVector<T> l = CableLengths(g, R);
       const ModuleFkResult<T> fk = SolveNumericFk(g, l, guess);
       ASSERT_EQ(fk.status, FkStatus::kOk) << q.transpose();
-      EXPECT_LT(PointError(g, fk.rotation, R), RoundTripTol<T>()) << q.transpose();
+      EXPECT_LT(PointError(g, fk.rotation, R), RoundTripTol<T>())
+          << q.transpose();
       EXPECT_LT(static_cast<double>(fk.residual), RoundTripTol<T>());
       EXPECT_TRUE(fk.tension_closed);
       EXPECT_TRUE(IsRotation(fk.rotation, sizeof(T) == 4 ? 1e-5 : 1e-12));
@@ -115,7 +117,8 @@ TYPED_TEST(FkNumericTest, ModuleFkTakesTheNumericPathWithoutSharedPoints) {
 
 TYPED_TEST(FkNumericTest, RevoluteModule) {
   using T = TypeParam;
-  const ModuleGeometry<double> gd = generated::PrototypeArm<double>().module[kElbow];
+  const ModuleGeometry<double> gd =
+      generated::PrototypeArm<double>().module[kElbow];
   const ModuleGeometry<T> g = gd.Cast<T>();
   std::mt19937 rng(5);
   for (int trial = 0; trial < 200; ++trial) {
@@ -143,7 +146,8 @@ TYPED_TEST(FkNumericTest, WrongLocalMinimumShowsInTheResidual) {
   EXPECT_GT(PointError(g, fk.rotation, R), 10.0);
   EXPECT_GT(static_cast<double>(fk.residual), 1.0);
   // The closed form has no such trap.
-  const ModuleFkResult<T> closed = SolveModuleFk(g, CableLengths(g, R), Home<T>());
+  const ModuleFkResult<T> closed =
+      SolveModuleFk(g, CableLengths(g, R), Home<T>());
   EXPECT_LT(PointError(g, closed.rotation, R), RoundTripTol<T>());
 }
 
@@ -158,7 +162,8 @@ TYPED_TEST(FkNumericTest, TracksATrajectory) {
     JointVector<T> q(3);
     q << T(2.0 * s), T(1.8 * s), T(0.6 * std::sin(6 * s));
     const Mat3<T> R = ModuleRotation(g, q);
-    const ModuleFkResult<T> fk = SolveNumericFk(g, CableLengths(g, R), previous);
+    const ModuleFkResult<T> fk =
+        SolveNumericFk(g, CableLengths(g, R), previous);
     ASSERT_EQ(fk.status, FkStatus::kOk) << k;
     EXPECT_LE(fk.iterations, 6) << k;
     EXPECT_LT(PointError(g, fk.rotation, R), RoundTripTol<T>()) << k;
@@ -184,8 +189,10 @@ TYPED_TEST(FkNumericTest, NoisyLengthsAreFittedInLeastSquares) {
     // form's pose.
     const ModuleFkResult<T> closed = SolveTetrahedronFk(g, l);
     ASSERT_EQ(closed.status, FkStatus::kOk);
-    const double ls = static_cast<double>((CableLengths(g, fk.rotation) - l).squaredNorm());
-    const double cf = static_cast<double>((CableLengths(g, closed.rotation) - l).squaredNorm());
+    const double ls =
+        static_cast<double>((CableLengths(g, fk.rotation) - l).squaredNorm());
+    const double cf = static_cast<double>(
+        (CableLengths(g, closed.rotation) - l).squaredNorm());
     EXPECT_LE(ls, cf * (1 + 1e-4) + 1e-9);
   }
 }

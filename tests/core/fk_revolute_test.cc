@@ -74,11 +74,9 @@ TYPED_TEST(FkRevoluteTest, EveryRootReproducesItsCableLength) {
 TYPED_TEST(FkRevoluteTest, OneDofExampleHomePose) {
   using T = TypeParam;
   const ModuleGeometry<T> g = OneDofExample<T>();
-  const ModuleFkResult<T> fk =
-      SolveRevoluteFk(g, CableLengths(g, Home<T>()));
+  const ModuleFkResult<T> fk = SolveRevoluteFk(g, CableLengths(g, Home<T>()));
   ASSERT_EQ(fk.status, FkStatus::kOk);
-  EXPECT_LT(PointError(g, fk.rotation, Home<T>()),
-            RoundTripTol<T>());
+  EXPECT_LT(PointError(g, fk.rotation, Home<T>()), RoundTripTol<T>());
   EXPECT_TRUE(fk.tension_closed);
   // Pose II (90 deg, §4.3.5a) is found too, and reported not closed.
   const Mat3<T> R2 = Ry<T>(T(1.5707963267948966));
@@ -122,8 +120,7 @@ TYPED_TEST(FkRevoluteTest, ImpossibleLengthsHaveNoSolution) {
   CableVector<T> l(2);
   l << T(1000), T(1000);  // longer than |b| + |p|: negative discriminants
   EXPECT_EQ(SolveRevoluteFk(g, l).status, FkStatus::kNoSolution);
-  EXPECT_EQ(SolveModuleFk(g, l, Home<T>()).status,
-            FkStatus::kNoSolution);
+  EXPECT_EQ(SolveModuleFk(g, l, Home<T>()).status, FkStatus::kNoSolution);
   EXPECT_TRUE(std::isnan(static_cast<double>(SolveRevoluteFk(g, l).residual)));
   // One impossible cable: the other still gives candidates, and the
   // residual exposes the inconsistent sensor.
@@ -144,13 +141,11 @@ TYPED_TEST(FkRevoluteTest, BadInput) {
     CableVector<T> l = good;
     l(1) = bad;
     EXPECT_EQ(SolveRevoluteFk(g, l).status, FkStatus::kBadInput);
-    EXPECT_EQ(SolveModuleFk(g, l, Home<T>()).status,
-              FkStatus::kBadInput);
+    EXPECT_EQ(SolveModuleFk(g, l, Home<T>()).status, FkStatus::kBadInput);
   }
   CableVector<T> three(3);
   three << good(0), good(1), good(1);
-  EXPECT_EQ(SolveModuleFk(g, three, Home<T>()).status,
-            FkStatus::kBadInput);
+  EXPECT_EQ(SolveModuleFk(g, three, Home<T>()).status, FkStatus::kBadInput);
   // A spherical module is not the revolute closed form's business.
   const ModuleGeometry<T> shoulder =
       generated::PrototypeArm<T>().module[kShoulder];
@@ -215,7 +210,8 @@ TEST(FkRevoluteAmbiguity, LimitsDecideMirrorPoses) {
   EXPECT_LT(PointError(g, fk.rotation, R), 1e-9);
   g.limits.lower(0) = -M_PI;
   g.limits.upper(0) = 0;
-  const ModuleFkResult<double> mirrored = SolveRevoluteFk(g, CableLengths(g, R));
+  const ModuleFkResult<double> mirrored =
+      SolveRevoluteFk(g, CableLengths(g, R));
   EXPECT_LT(PointError(g, mirrored.rotation, Mat3<double>(Ry(-0.6))), 1e-9);
 }
 

@@ -39,8 +39,8 @@ ModuleGeometry<double> SphericalModule(int index) {
   const ModuleGeometry<double> g = arm.module[index < 2 ? kShoulder : kWrist];
   return index % 2 == 0 ? g : SeparateSharedBases(g, 10.0);
 }
-const char* const kModuleNames[] = {"shoulder 3-3", "shoulder 6-3",
-                                    "wrist 3-3", "wrist 6-3"};
+const char* const kModuleNames[] = {"shoulder 3-3", "shoulder 6-3", "wrist 3-3",
+                                    "wrist 6-3"};
 
 TEST(SupportsTetrahedronFk, DetectsSharedPlatformPoints) {
   const ArmGeometry<double> arm = generated::PrototypeArm<double>();
@@ -75,9 +75,9 @@ TYPED_TEST(FkTetrahedronTest, TrilaterationApexesFitAllThreeEdges) {
   const Vec3<T> bb(T(111.7), T(-64.5), T(-72));
   const Vec3<T> p(T(30.2), T(-12.0), T(58.4));
   Vec3<T> apex[2];
-  ASSERT_EQ(Trilaterate<T>(ba, bb, p.norm(), (p - ba).norm(), (p - bb).norm(),
-                           apex),
-            2);
+  ASSERT_EQ(
+      Trilaterate<T>(ba, bb, p.norm(), (p - ba).norm(), (p - bb).norm(), apex),
+      2);
   const double tol = sizeof(T) == 4 ? 1e-4 : 1e-11;
   for (const Vec3<T>& a : apex) {
     EXPECT_NEAR(static_cast<double>(a.norm()), static_cast<double>(p.norm()),
@@ -120,7 +120,8 @@ TYPED_TEST(FkTetrahedronTest, RoundTripsOnRandomFeasiblePoses) {
   }
 }
 
-TYPED_TEST(FkTetrahedronTest, NoisyLengthsGiveProperRotationAndResidualOfTheNoise) {
+TYPED_TEST(FkTetrahedronTest,
+           NoisyLengthsGiveProperRotationAndResidualOfTheNoise) {
   using T = TypeParam;
   const double noise = 0.05;  // mm
   for (int index = 0; index < 4; ++index) {
@@ -188,12 +189,10 @@ TYPED_TEST(FkTetrahedronTest, InconsistentAndBadInput) {
     l = good;
     l(3) = bad;
     EXPECT_EQ(SolveTetrahedronFk(g, l).status, FkStatus::kBadInput);
-    EXPECT_EQ(SolveModuleFk(g, l, Home<T>()).status,
-              FkStatus::kBadInput);
+    EXPECT_EQ(SolveModuleFk(g, l, Home<T>()).status, FkStatus::kBadInput);
   }
   CableVector<T> five = good.head(5);
-  EXPECT_EQ(SolveModuleFk(g, five, Home<T>()).status,
-            FkStatus::kBadInput);
+  EXPECT_EQ(SolveModuleFk(g, five, Home<T>()).status, FkStatus::kBadInput);
 }
 
 // The closed form is differentiable: with Jets, dR/dl matches central

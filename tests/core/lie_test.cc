@@ -81,18 +81,19 @@ TYPED_TEST(LieTest, So3ExpLogRoundTrip) {
 TYPED_TEST(LieTest, So3ExpIsRodriguesAngleAxis) {
   using T = TypeParam;
   const Vec3<T> k = this->RandomVector(T(1)).normalized();
-  EXPECT_LT((ExpSo3<T>(k * T(0.8)) - AngleAxis<T>(k, T(0.8))).norm(), this->Tol());
+  EXPECT_LT((ExpSo3<T>(k * T(0.8)) - AngleAxis<T>(k, T(0.8))).norm(),
+            this->Tol());
 }
 
 TYPED_TEST(LieTest, Se3ExpLogRoundTrip) {
   using T = TypeParam;
-  for (const T angle : {T(0), T(1e-8), T(1e-3), T(1), T(3), Pi<T>() - T(1e-4)}) {
+  for (const T angle :
+       {T(0), T(1e-8), T(1e-3), T(1), T(3), Pi<T>() - T(1e-4)}) {
     for (int k = 0; k < 10; ++k) {
       const Vec6<T> t = this->RandomTwist(angle);
       const RigidTransform<T> X = ExpSe3(t);
       const Vec6<T> back = LogSe3(X);
-      EXPECT_LT((back - t).norm(), this->Tol() * (T(1) + t.norm()))
-          << angle;
+      EXPECT_LT((back - t).norm(), this->Tol() * (T(1) + t.norm())) << angle;
       const RigidTransform<T> again = ExpSe3(back);
       EXPECT_LT((again.Matrix() - X.Matrix()).norm(),
                 this->Tol() * (T(1) + t.norm()));
@@ -115,7 +116,8 @@ TYPED_TEST(LieTest, AdjointProperties) {
   using T = TypeParam;
   const T tol = T(50) * this->Tol() * T(100);  // entries reach ~100 mm
   for (int k = 0; k < 10; ++k) {
-    const RigidTransform<T> X = this->RandomTransform(), Y = this->RandomTransform();
+    const RigidTransform<T> X = this->RandomTransform(),
+                            Y = this->RandomTransform();
     const Vec6<T> V = this->RandomTwist(T(1));
     EXPECT_LT((Adjoint(X) * Adjoint(Y) - Adjoint<T>(X * Y)).norm(), tol);
     EXPECT_LT((Adjoint(X).inverse() - Adjoint<T>(X.Inverse())).norm(), tol);
@@ -140,10 +142,12 @@ TYPED_TEST(LieTest, SmallAdjointAndBracket) {
 // ad is the derivative of Ad: d/dt Ad_{exp(t X)} V at t = 0 is ad_X V.
 TYPED_TEST(LieTest, SmallAdjointIsTheDerivativeOfAdjoint) {
   using T = TypeParam;
-  const Vec6<T> X = this->RandomTwist(T(1)) / T(100), V = this->RandomTwist(T(1));
+  const Vec6<T> X = this->RandomTwist(T(1)) / T(100),
+                V = this->RandomTwist(T(1));
   const T h = std::is_same_v<T, float> ? T(1e-2) : T(1e-5);
-  const Vec6<T> fd = (Adjoint<T>(ExpSe3<T>(X * h)) * V -
-                      Adjoint<T>(ExpSe3<T>(-X * h)) * V) / (T(2) * h);
+  const Vec6<T> fd =
+      (Adjoint<T>(ExpSe3<T>(X * h)) * V - Adjoint<T>(ExpSe3<T>(-X * h)) * V) /
+      (T(2) * h);
   const Vec6<T> ad = TwistAdjoint(X) * V;
   EXPECT_LT((fd - ad).norm(), (std::is_same_v<T, float> ? T(2e-2) : T(1e-6)) *
                                   (T(1) + ad.norm()));
@@ -158,7 +162,8 @@ TEST(LieJet, ExpDifferentiatesAtZero) {
   const Mat3<J> R = ExpSo3(wt);
   const Mat3<double> expected = Skew(w);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(R(i, j).v(0), expected(i, j), 1e-15);
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(R(i, j).v(0), expected(i, j), 1e-15);
   }
   const Vec3<J> back = LogSo3(R);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(back(i).v(0), w(i), 1e-15);

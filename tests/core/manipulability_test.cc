@@ -20,8 +20,10 @@ TYPED_TEST_SUITE(ManipulabilityTest, Scalars);
 // sqrt(det(J^T J)) is the product of J's singular values.
 template <typename T>
 T SingularValueProduct(const CableJacobian<T>& J) {
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> Jd = J.template cast<double>();
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> Jd =
+      J.template cast<double>();
+  const Eigen::VectorXd sv =
+      Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
   return static_cast<T>(sv.prod());
 }
 
@@ -34,14 +36,16 @@ TYPED_TEST(ManipulabilityTest, IsTheProductOfSingularValues) {
     for (const T theta : {T(0), T(0.4), T(1.2)}) {
       const Mat3<T> R = TiltTorsionRotation(Vec3<T>(T(0.3), theta, T(-0.5)));
       const T m = Manipulability(g, R);
-      const T expected = SingularValueProduct<T>(Jacobian(g, ComputeCables(g, R)));
+      const T expected =
+          SingularValueProduct<T>(Jacobian(g, ComputeCables(g, R)));
       EXPECT_GT(m, T(1000));  // mm^3: three singular values of ~10-100 mm
       EXPECT_NEAR(m / expected, T(1), tol) << module << " " << theta;
     }
   }
   const ModuleGeometry<T>& elbow = arm.module[kElbow];
   const CableState<T> s = ComputeCables<T>(elbow, Ry<T>(T(0.7)));
-  EXPECT_NEAR(Manipulability(elbow, s), Jacobian(elbow, s).norm(), tol * T(100));
+  EXPECT_NEAR(Manipulability(elbow, s), Jacobian(elbow, s).norm(),
+              tol * T(100));
 }
 
 // At the home pose the shoulder's m_J follows from the geometry by hand:

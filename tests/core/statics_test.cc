@@ -75,8 +75,8 @@ TYPED_TEST(StaticsTest, Table41PoseI) {
   using T = TypeParam;
   const StructureMatrix<T> A = StructureAt(FourCableExample<T>(), Ry<T>(T(0)));
   ExpectMatrixNear<T>(A,
-                      {-20.48, -20.48, 20.48, 20.48,   //
-                       36.87, -36.87, -36.87, 36.87,   //
+                      {-20.48, -20.48, 20.48, 20.48,  //
+                       36.87, -36.87, -36.87, 36.87,  //
                        8.19, -8.19, 8.19, -8.19},
                       kPrinted);
   // w_1..w_6 for (j, k) = (1,2), (1,3), (1,4), (2,3), (2,4), (3,4).
@@ -104,9 +104,8 @@ TYPED_TEST(StaticsTest, Table41PoseII) {
                        -20.04, -41.86, 41.86, 20.04},
                       kPrinted);
   const int pairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  const double w[6][2] = {{89888, 43026},   {-89888, -43026},
-                          {-43026, 43026},  {89888, -89888},
-                          {43026, 89888},   {-43026, -89888}};
+  const double w[6][2] = {{89888, 43026},  {-89888, -43026}, {-43026, 43026},
+                          {89888, -89888}, {43026, 89888},   {-43026, -89888}};
   for (int i = 0; i < 6; ++i) {
     SCOPED_TRACE(i + 1);
     ExpectMatrixNear<T>(InducedDots(A, pairs[i][0], pairs[i][1]),
@@ -154,13 +153,15 @@ TYPED_TEST(StaticsTest, ParticularAndHomogeneousTensions) {
   // with a dynamic size as out of bounds (-Warray-bounds).
   const Vec3<T> balance = A * t;
   const Vec3<T> wrench = W;
-  EXPECT_LT(static_cast<double>((balance - wrench).norm() / wrench.norm()), tol);
+  EXPECT_LT(static_cast<double>((balance - wrench).norm() / wrench.norm()),
+            tol);
   CableVector<T> Z(6);
   Z << T(1), T(2), T(-3), T(4), T(5), T(-6);
   const CableVector<T> h = HomogeneousTension(A, Z);
   EXPECT_LT(static_cast<double>((A * h).norm() / Z.norm()), tol);
   // (I - A# A) is a projector: applying it twice changes nothing.
-  EXPECT_LT(static_cast<double>((HomogeneousTension(A, h) - h).norm()), tol * 10);
+  EXPECT_LT(static_cast<double>((HomogeneousTension(A, h) - h).norm()),
+            tol * 10);
   // The particular solution has no null-space component (least norm).
   EXPECT_LT(static_cast<double>(std::abs(static_cast<double>(t.dot(h))) /
                                 (t.norm() * h.norm())),
@@ -193,16 +194,13 @@ TYPED_TEST(StaticsTest, NullSpaceOfRankDeficientMatrix) {
   using T = TypeParam;
   // All four columns in the x-y plane: rank 2, so a two-dimensional kernel.
   StructureMatrix<T> A(3, 4);
-  A << T(1), T(0), T(-1), T(1), T(0), T(1), T(0), T(-2), T(0), T(0), T(0),
-      T(0);
+  A << T(1), T(0), T(-1), T(1), T(0), T(1), T(0), T(-2), T(0), T(0), T(0), T(0);
   const NullSpaceBasis<T> N = NullSpace(A);
   ASSERT_EQ(N.cols(), 2);
   EXPECT_LT(static_cast<double>((A * N).norm()), 1e-6);
   // Free columns 3 and 4: (1, 0, 1, 0) / sqrt 2 and (-1, 2, 0, 1) / sqrt 6.
-  ExpectMatrixNear<T>(N,
-                      {0.70711, -0.40825, 0.0, 0.81650, 0.70711, 0.0, 0.0,
-                       0.40825},
-                      1e-5);
+  ExpectMatrixNear<T>(
+      N, {0.70711, -0.40825, 0.0, 0.81650, 0.70711, 0.0, 0.0, 0.40825}, 1e-5);
 }
 
 }  // namespace

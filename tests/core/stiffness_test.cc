@@ -25,8 +25,8 @@ double Tol() {
 // K as the sum of the cables' springs, k'/l_i a_i a_i^T (4.10-4.12),
 // written out independently of the matrix product in stiffness.h.
 template <typename T>
-Eigen::MatrixXd SpringSum(const StructureMatrix<T>& A,
-                          const CableVector<T>& l, double k_prime) {
+Eigen::MatrixXd SpringSum(const StructureMatrix<T>& A, const CableVector<T>& l,
+                          double k_prime) {
   const Eigen::MatrixXd a = A.template cast<double>();
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(a.rows(), a.rows());
   for (int i = 0; i < a.cols(); ++i) {
@@ -47,7 +47,8 @@ TYPED_TEST(StiffnessTest, ShoulderStiffnessIsTheSumOfCableSprings) {
       SpringSum(Structure(g, s), s.length, static_cast<double>(k_prime));
   EXPECT_LT((K.template cast<double>() - expected).norm() / expected.norm(),
             Tol<T>());
-  EXPECT_LT(static_cast<double>((K - K.transpose()).norm()), Tol<T>() * expected.norm());
+  EXPECT_LT(static_cast<double>((K - K.transpose()).norm()),
+            Tol<T>() * expected.norm());
 }
 
 TYPED_TEST(StiffnessTest, ElbowStiffnessIsOneByOne) {
@@ -93,12 +94,14 @@ TYPED_TEST(StiffnessTest, SciOfKnownSpectra) {
 TYPED_TEST(StiffnessTest, SciIsIndependentOfKPrimeAndMatchesDouble) {
   using T = TypeParam;
   const ModuleGeometry<T> g = generated::PrototypeArm<T>().module[kWrist];
-  const CableState<T> s = ComputeCables(g, Mat3<T>(Ry<T>(T(0.5)) * Rz<T>(T(0.3))));
+  const CableState<T> s =
+      ComputeCables(g, Mat3<T>(Ry<T>(T(0.5)) * Rz<T>(T(0.3))));
   const auto sci = StiffnessConditionIndex(Stiffness(g, s, T(1)));
   EXPECT_GT(sci, 0);
   EXPECT_LT(sci, 1);
   EXPECT_NEAR(StiffnessConditionIndex(Stiffness(g, s, T(3000))), sci, 1e-5);
-  const ModuleGeometry<double> gd = generated::PrototypeArm<double>().module[kWrist];
+  const ModuleGeometry<double> gd =
+      generated::PrototypeArm<double>().module[kWrist];
   const CableState<double> sd =
       ComputeCables(gd, Mat3<double>(Ry<double>(0.5) * Rz<double>(0.3)));
   EXPECT_NEAR(StiffnessConditionIndex(Stiffness(gd, sd, 1.0)), sci, 1e-5);

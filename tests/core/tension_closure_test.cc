@@ -20,15 +20,19 @@ TEST(TensionClosure, PrecheckDropsZeroAndDuplicateColumns) {
   const Vec3<double> d = -(x + y + z);
   EXPECT_TRUE(IsTensionClosed(Columns({x, y, z, d})));
   // A zero column and a duplicate change nothing (prechecks 1 and 2).
-  EXPECT_TRUE(IsTensionClosed(Columns({x, Vec3<double>::Zero(), y, 2 * y, z, d})));
+  EXPECT_TRUE(
+      IsTensionClosed(Columns({x, Vec3<double>::Zero(), y, 2 * y, z, d})));
   // Only three distinct directions left: fewer than n + 1 (precheck 3).
-  EXPECT_EQ(TensionClosure(Columns({x, y, 3 * y, z})), ClosureVerdict::kTooFewCables);
+  EXPECT_EQ(TensionClosure(Columns({x, y, 3 * y, z})),
+            ClosureVerdict::kTooFewCables);
   // Antiparallel pairs are kept but skipped; {x, -x, y, z} cannot pull -y.
-  EXPECT_EQ(TensionClosure(Columns({x, -x, y, z})), ClosureVerdict::kSupportingHyperplane);
+  EXPECT_EQ(TensionClosure(Columns({x, -x, y, z})),
+            ClosureVerdict::kSupportingHyperplane);
   // {x, -x, y, -y, z, -z} is closed although every pair of a kind is skipped.
   EXPECT_TRUE(IsTensionClosed(Columns({x, -x, y, -y, z, -z})));
   // All columns in one plane: rank 2 (4.4).
-  EXPECT_EQ(TensionClosure(Columns({x, y, -x, -y})), ClosureVerdict::kRankDeficient);
+  EXPECT_EQ(TensionClosure(Columns({x, y, -x, -y})),
+            ClosureVerdict::kRankDeficient);
 }
 
 TEST(TensionClosure, OneDofIsASignCheck) {

@@ -106,8 +106,8 @@ TYPED_TEST(TiltTorsionTest, EIsTheAngularVelocityMap) {
     Mat3<T> fd;
     for (int j = 0; j < 3; ++j) {
       const Vec3<T> dq = Vec3<T>::Unit(j) * h;
-      const Mat3<T> dR = CentralDifference<T>(TiltTorsionRotation<T>(q + dq),
-                                              TiltTorsionRotation<T>(q - dq), h);
+      const Mat3<T> dR = CentralDifference<T>(
+          TiltTorsionRotation<T>(q + dq), TiltTorsionRotation<T>(q - dq), h);
       fd.col(j) = Vect<T>(dR * R.transpose());
     }
     EXPECT_LT((TiltTorsionE(q) - fd).norm(), this->Fd()) << q.transpose();
@@ -187,11 +187,14 @@ TEST(TiltTorsionErratum, PrintedEquation334UsesTheWrongRows) {
   const Vec3<double> omega_dot =
       (OmegaAt(q0, q1, q2, h) - OmegaAt(q0, q1, q2, -h)) / (2 * h);
   const Mat3<double> e = TiltTorsionE(q0);
-  const Mat3<double> s_dot_printed = TiltTorsionSPhi(q0) * e.row(0).dot(omega) +
-                                     TiltTorsionSTheta(q0) * e.row(1).dot(omega);
-  const Vec3<double> printed = s_dot_printed * omega + TiltTorsionS(q0) * omega_dot;
+  const Mat3<double> s_dot_printed =
+      TiltTorsionSPhi(q0) * e.row(0).dot(omega) +
+      TiltTorsionSTheta(q0) * e.row(1).dot(omega);
+  const Vec3<double> printed =
+      s_dot_printed * omega + TiltTorsionS(q0) * omega_dot;
   EXPECT_GT((printed - q2).norm(), 1e-2);  // 0.06 here
-  EXPECT_LT((TiltTorsionAngleAccelerations(q0, omega, omega_dot) - q2).norm(), 1e-8);
+  EXPECT_LT((TiltTorsionAngleAccelerations(q0, omega, omega_dot) - q2).norm(),
+            1e-8);
 }
 
 // On Jets the inverse map differentiates too: d angles(R(q)) / dq = I.
@@ -201,7 +204,8 @@ TEST(TiltTorsionJet, AnglesOfRotationHaveUnitDerivative) {
   const Vec3<J> back = TiltTorsionAngles<J>(TiltTorsionRotation(q));
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(back(i).a, q(i).a, 1e-14);
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(back(i).v(j), i == j ? 1 : 0, 1e-12);
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(back(i).v(j), i == j ? 1 : 0, 1e-12);
   }
 }
 
@@ -215,7 +219,8 @@ TYPED_TEST(TiltTorsionTest, ModuleJointsInvertModuleRotation) {
     JointVector<T> qw(3);
     qw << q(0), q(1), q(2);
     const JointVector<T> back = ModuleJoints(wrist, ModuleRotation(wrist, qw));
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(back(i), q(i), T(20) * this->Exact());
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(back(i), q(i), T(20) * this->Exact());
     const ModuleGeometry<T>& elbow = arm.module[kElbow];
     JointVector<T> qe(1);
     qe(0) = q(2);

@@ -20,7 +20,8 @@ uint32_t FloatBits(float x) {
 float StepSeconds(uint64_t now_us, uint64_t last_us, uint32_t period_us) {
   const uint64_t lo = period_us / 4 + 1;
   const uint64_t hi = uint64_t{period_us} * 10;
-  uint64_t dt = last_us == 0 || now_us <= last_us ? period_us : now_us - last_us;
+  uint64_t dt =
+      last_us == 0 || now_us <= last_us ? period_us : now_us - last_us;
   dt = dt < lo ? lo : (dt > hi ? hi : dt);
   return static_cast<float>(dt) * 1e-6f;
 }
@@ -209,9 +210,8 @@ void App::ApplyJointSetpoint() {
     case SetpointResult::kNotTensionClosed: {
       // Item: the joint out of its limits; 0 (value NaN) when no single
       // joint is to blame, i.e. the pose is not tension-closed.
-      const float value = joint >= 0
-                              ? q(joint)
-                              : std::numeric_limits<float>::quiet_NaN();
+      const float value =
+          joint >= 0 ? q(joint) : std::numeric_limits<float>::quiet_NaN();
       node_.RaiseError(kEmcySetpointRejected, kEmcySetpointRejectedRegister,
                        static_cast<uint8_t>(joint + 1), FloatBits(value));
       return;
@@ -332,8 +332,8 @@ void App::WriteStatus() {
   flags.warning = param_error_ != ParamError::kOk;
   v.statusword = drive_.Statusword(flags);
   v.error_code = FirstFaultCode(drive_.latched());
-  v.modes_of_operation_display = static_cast<int8_t>(
-      on ? controller_.mode() : RequestedMode());
+  v.modes_of_operation_display =
+      static_cast<int8_t>(on ? controller_.mode() : RequestedMode());
 }
 
 }  // namespace cdra::app

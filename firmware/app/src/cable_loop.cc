@@ -30,25 +30,24 @@ void CableLoop::Reset() {
   }
 }
 
-CableLoopOutput CableLoop::Position(
-    const core::CableVector<float>& length,
-    const core::CableVector<float>& rate,
-    const core::CableVector<float>& ref_length,
-    const core::CableVector<float>& ref_rate,
-    const core::CableVector<float>& feedforward,
-    const CableProjector& null_projector, float dt) {
+CableLoopOutput CableLoop::Position(const core::CableVector<float>& length,
+                                    const core::CableVector<float>& rate,
+                                    const core::CableVector<float>& ref_length,
+                                    const core::CableVector<float>& ref_rate,
+                                    const core::CableVector<float>& feedforward,
+                                    const CableProjector& null_projector,
+                                    float dt) {
   const int m = static_cast<int>(length.size());
   const float kd = gains_.position_kd;
   const core::CableVector<float> error = length - ref_length;
-  const core::CableVector<float> motion_error =
-      error - null_projector * error;
+  const core::CableVector<float> motion_error = error - null_projector * error;
   CableLoopOutput out;
   out.tension.resize(m);
   for (int i = 0; i < m; ++i) {
     const float e = taking_up_ ? motion_error(i) : error(i);
     const float wind = -rate(i);
-    float push = gains_.position_kp * e +
-                 gains_.position_ki * length_integral_[i];
+    float push =
+        gains_.position_kp * e + gains_.position_ki * length_integral_[i];
     const bool governed = (wind >= max_speed_ && push > 0.0f) ||
                           (wind <= -max_speed_ && push < 0.0f);
     if (governed) push = 0.0f;
@@ -57,9 +56,9 @@ CableLoopOutput CableLoop::Position(
     const float t_wanted = t_ff + push + kd * (-ref_rate(i) - wind);
     const float t = core::Clamp(t_wanted, min_tension_, max_tension_);
     out.tension_limited = out.tension_limited || t != t_wanted;
-    length_integral_[i] = Integrate(length_integral_[i], motion_error(i), dt,
-                                    t < t_wanted || governed,
-                                    t > t_wanted || governed);
+    length_integral_[i] =
+        Integrate(length_integral_[i], motion_error(i), dt,
+                  t < t_wanted || governed, t > t_wanted || governed);
     out.tension(i) = t;
   }
   return out;
@@ -87,7 +86,7 @@ CableLoopOutput CableLoop::Tension(const core::CableVector<float>& tension,
     const float t = core::Clamp(t_wanted, min_tension_, max_tension_);
     out.tension_limited = out.tension_limited || t != t_wanted;
     tension_integral_[i] =
-        Integrate(tension_integral_[i], err, dt, t < t_wanted, t > t_wanted);
+        Integrate(tension_integral_[i], err, dt, t<t_wanted, t> t_wanted);
     out.tension(i) = t;
   }
   return out;

@@ -71,7 +71,7 @@ void DriveStateMachine::Apply(DriveCommand c) {
       if (c == C::kShutdown) state_ = S::kReadyToSwitchOn;  // 2
       return;
     case S::kReadyToSwitchOn:
-      if (c == C::kSwitchOn) state_ = S::kSwitchedOn;  // 3
+      if (c == C::kSwitchOn) state_ = S::kSwitchedOn;         // 3
       if (c == C::kEnableOperation) EnterOperationEnabled();  // 3 + 4
       if (c == C::kDisableVoltage || c == C::kQuickStop) {
         state_ = S::kSwitchOnDisabled;  // 7
@@ -79,20 +79,20 @@ void DriveStateMachine::Apply(DriveCommand c) {
       return;
     case S::kSwitchedOn:
       if (c == C::kEnableOperation) EnterOperationEnabled();  // 4
-      if (c == C::kShutdown) state_ = S::kReadyToSwitchOn;  // 6
+      if (c == C::kShutdown) state_ = S::kReadyToSwitchOn;    // 6
       if (c == C::kDisableVoltage || c == C::kQuickStop) {
         state_ = S::kSwitchOnDisabled;  // 10
       }
       return;
     case S::kOperationEnabled:
-      if (c == C::kSwitchOn) state_ = S::kSwitchedOn;  // 5
-      if (c == C::kShutdown) state_ = S::kReadyToSwitchOn;  // 8
+      if (c == C::kSwitchOn) state_ = S::kSwitchedOn;              // 5
+      if (c == C::kShutdown) state_ = S::kReadyToSwitchOn;         // 8
       if (c == C::kDisableVoltage) state_ = S::kSwitchOnDisabled;  // 9
-      if (c == C::kQuickStop) state_ = S::kQuickStopActive;  // 11
+      if (c == C::kQuickStop) state_ = S::kQuickStopActive;        // 11
       return;
     case S::kQuickStopActive:
       if (c == C::kDisableVoltage) state_ = S::kSwitchOnDisabled;  // 12
-      if (c == C::kEnableOperation) EnterOperationEnabled();  // 16
+      if (c == C::kEnableOperation) EnterOperationEnabled();       // 16
       return;
     case S::kFault:
       if (c == C::kFaultReset) {

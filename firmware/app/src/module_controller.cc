@@ -187,8 +187,7 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
     UpdateFeedforward();
     loop_.set_taking_up(take_up_.active());
     out_ = loop_.Position(m_.length, m_.rate, setpoint_.lengths(),
-                          setpoint_.rates(), feedforward_, null_projector_,
-                          dt);
+                          setpoint_.rates(), feedforward_, null_projector_, dt);
   } else {
     following_.setZero();
     out_ = loop_.Tension(m_.tension, m_.rate, tension_target_, dt);

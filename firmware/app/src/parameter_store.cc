@@ -11,9 +11,7 @@ constexpr size_t kCrcCovered = offsetof(ParameterStore::Header, crc);
 
 // a is newer than b in serial-number arithmetic, so the wrap from 2^32 - 1
 // to 0 keeps the order.
-bool Newer(uint32_t a, uint32_t b) {
-  return static_cast<int32_t>(a - b) > 0;
-}
+bool Newer(uint32_t a, uint32_t b) { return static_cast<int32_t>(a - b) > 0; }
 
 }  // namespace
 
@@ -43,7 +41,8 @@ ParameterStore::Slot ParameterStore::ReadSlot(int slot, void* image) const {
     const size_t n = h.size - at < sizeof(chunk) ? h.size - at : sizeof(chunk);
     if (!storage_.Read(base + at, chunk, n)) return s;
     crc = Crc32(chunk, n, crc);
-    if (image != nullptr) std::memcpy(static_cast<uint8_t*>(image) + at, chunk, n);
+    if (image != nullptr)
+      std::memcpy(static_cast<uint8_t*>(image) + at, chunk, n);
   }
   if (crc == h.crc) s.state = SlotState::kValid;
   return s;

@@ -29,8 +29,7 @@ FaultDetail SafetyMonitor::Detail(Fault f) const {
 }
 
 void SafetyMonitor::CheckTension(const core::CableVector<float>& t,
-                                 bool low_armed, float dt,
-                                 FaultSet* present) {
+                                 bool low_armed, float dt, FaultSet* present) {
   for (int i = 0; i < t.size() && i < kMaxCables; ++i) {
     // NaN (a dead ADC) counts as out of bounds on both sides.
     const bool low = low_armed && !(t(i) >= low_n_);

@@ -246,8 +246,8 @@ bool Node::OnRpdo(const hal::CanFrame& frame, uint64_t now_us) {
         emcy_.Raise(kEmcyPdoLength, kEmcyPdoLengthRegister, number, frame.dlc);
         return true;
       case Rpdo::Result::kTooLong:
-        emcy_.Raise(kEmcyPdoLengthExceeded, kEmcyPdoLengthExceededRegister, number,
-                    frame.dlc);
+        emcy_.Raise(kEmcyPdoLengthExceeded, kEmcyPdoLengthExceededRegister,
+                    number, frame.dlc);
         return true;
       case Rpdo::Result::kWritten:
         listener_.OnRpdoWritten(i);
@@ -265,8 +265,7 @@ bool Node::OnRpdo(const hal::CanFrame& frame, uint64_t now_us) {
 void Node::OnHeartbeat(const hal::CanFrame& frame, uint64_t now_us) {
   if (frame.dlc != 1) return;  // a heartbeat is one byte, the state
   const uint8_t id = static_cast<uint8_t>(frame.id - kHeartbeatBase);
-  if (consumer_.OnHeartbeat(id, now_us) !=
-      HeartbeatConsumer::Event::kResumed) {
+  if (consumer_.OnHeartbeat(id, now_us) != HeartbeatConsumer::Event::kResumed) {
     return;
   }
   if (--lost_count_ == 0) emcy_.Clear(kEmcyHeartbeatLost);
@@ -314,8 +313,7 @@ void Node::HeartbeatLost(uint8_t node_id) {
   FlushEmcy(now_us);
   const uint8_t reaction =
       od_.Get<uint8_t>(kErrorBehaviourIndex, 1, kErrorToPreOperational);
-  if (reaction == kErrorToPreOperational &&
-      state_ == NmtState::kOperational) {
+  if (reaction == kErrorToPreOperational && state_ == NmtState::kOperational) {
     SetState(NmtState::kPreOperational);
   } else if (reaction == kErrorToStopped) {
     SetState(NmtState::kStopped);

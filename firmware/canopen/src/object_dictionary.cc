@@ -22,19 +22,30 @@ SdoAbort CheckLimits(const void* limits, const uint8_t* data) {
 
 SdoAbort CheckLimits(const OdEntry& e, const uint8_t* data) {
   switch (e.type) {
-    case DataType::kInteger8: return CheckLimits<int8_t>(e.limits, data);
-    case DataType::kInteger16: return CheckLimits<int16_t>(e.limits, data);
-    case DataType::kInteger32: return CheckLimits<int32_t>(e.limits, data);
-    case DataType::kInteger64: return CheckLimits<int64_t>(e.limits, data);
+    case DataType::kInteger8:
+      return CheckLimits<int8_t>(e.limits, data);
+    case DataType::kInteger16:
+      return CheckLimits<int16_t>(e.limits, data);
+    case DataType::kInteger32:
+      return CheckLimits<int32_t>(e.limits, data);
+    case DataType::kInteger64:
+      return CheckLimits<int64_t>(e.limits, data);
     case DataType::kBoolean:
-    case DataType::kUnsigned8: return CheckLimits<uint8_t>(e.limits, data);
-    case DataType::kUnsigned16: return CheckLimits<uint16_t>(e.limits, data);
-    case DataType::kUnsigned32: return CheckLimits<uint32_t>(e.limits, data);
-    case DataType::kUnsigned64: return CheckLimits<uint64_t>(e.limits, data);
-    case DataType::kReal32: return CheckLimits<float>(e.limits, data);
-    case DataType::kReal64: return CheckLimits<double>(e.limits, data);
+    case DataType::kUnsigned8:
+      return CheckLimits<uint8_t>(e.limits, data);
+    case DataType::kUnsigned16:
+      return CheckLimits<uint16_t>(e.limits, data);
+    case DataType::kUnsigned32:
+      return CheckLimits<uint32_t>(e.limits, data);
+    case DataType::kUnsigned64:
+      return CheckLimits<uint64_t>(e.limits, data);
+    case DataType::kReal32:
+      return CheckLimits<float>(e.limits, data);
+    case DataType::kReal64:
+      return CheckLimits<double>(e.limits, data);
     case DataType::kVisibleString:
-    case DataType::kOctetString: return SdoAbort::kNone;
+    case DataType::kOctetString:
+      return SdoAbort::kNone;
   }
   return SdoAbort::kNone;
 }
@@ -43,9 +54,12 @@ SdoAbort CheckLimits(const OdEntry& e, const uint8_t* data) {
 
 bool InArea(uint16_t index, OdArea area) {
   switch (area) {
-    case OdArea::kAll: return true;
-    case OdArea::kCommunication: return index >= 0x1000 && index <= 0x1FFF;
-    case OdArea::kApplication: return index >= 0x2000 && index <= 0x9FFF;
+    case OdArea::kAll:
+      return true;
+    case OdArea::kCommunication:
+      return index >= 0x1000 && index <= 0x1FFF;
+    case OdArea::kApplication:
+      return index >= 0x2000 && index <= 0x9FFF;
   }
   return false;
 }
@@ -104,8 +118,8 @@ size_t ObjectDictionary::ValueSize(const OdEntry& entry) const {
                                               Data(entry));
 }
 
-SdoAbort ObjectDictionary::CheckValue(const OdEntry& entry,
-                                      const uint8_t* data, size_t size) const {
+SdoAbort ObjectDictionary::CheckValue(const OdEntry& entry, const uint8_t* data,
+                                      size_t size) const {
   if (IsString(entry.type)) {
     if (size > entry.size) return SdoAbort::kLengthTooHigh;
   } else if (size != entry.size) {

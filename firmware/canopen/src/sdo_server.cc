@@ -167,9 +167,9 @@ bool SdoServer::UploadSegment(const uint8_t* data, uint8_t response[8]) {
   const size_t n = handler_.ReadData(response + 1, kSegmentData);
   transferred_ += n;
   const bool last = transferred_ >= size_;
-  response[0] = static_cast<uint8_t>(kScsUploadSegment | toggle_ |
-                                     (kSegmentData - n) << 1 |
-                                     (last ? kLastSegment : 0));
+  response[0] =
+      static_cast<uint8_t>(kScsUploadSegment | toggle_ |
+                           (kSegmentData - n) << 1 | (last ? kLastSegment : 0));
   toggle_ ^= kToggle;
   if (last) state_ = State::kIdle;
   return true;

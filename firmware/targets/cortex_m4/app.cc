@@ -56,8 +56,8 @@ bool Check(const Scenario<float>& s, const Expected& e) {
     const float error = std::fabs(out.value[i] - e.value[i]);
     const float allowed = s.atol + s.rtol * std::fabs(e.value[i]);
     if (!(error <= allowed)) {
-      std::printf("FAIL %s: value %d is %.9g, host (double) %.9g\n", s.name,
-                  i, static_cast<double>(out.value[i]),
+      std::printf("FAIL %s: value %d is %.9g, host (double) %.9g\n", s.name, i,
+                  static_cast<double>(out.value[i]),
                   static_cast<double>(e.value[i]));
       ok = false;
     }

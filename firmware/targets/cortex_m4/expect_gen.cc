@@ -11,9 +11,7 @@ namespace cdra::cortex_m4 {
 namespace {
 
 // A float literal that C++ parses back to the nearest float of x.
-void PrintFloat(std::FILE* f, double x) {
-  std::fprintf(f, "%#.9gf", x);
-}
+void PrintFloat(std::FILE* f, double x) { std::fprintf(f, "%#.9gf", x); }
 
 int Generate(std::FILE* f) {
   std::fprintf(f,

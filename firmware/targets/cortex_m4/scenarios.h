@@ -264,9 +264,8 @@ void ModuleAndArmFk(Outputs<T>& out) {
       shoulder, truth[core::kShoulder],
       core::SolveNumericFk(shoulder, lengths[core::kShoulder], guess), out);
   const core::ArmFkResult<T> fk = core::SolveArmFk(arm, lengths);
-  const core::RigidTransform<T> tool =
-      core::ToolPose(arm, truth[core::kShoulder], truth[core::kElbow],
-                     truth[core::kWrist]);
+  const core::RigidTransform<T> tool = core::ToolPose(
+      arm, truth[core::kShoulder], truth[core::kElbow], truth[core::kWrist]);
   out.Put(T(static_cast<int>(fk.status)));
   out.Put((fk.tool_pose.p - tool.p).norm());
   out.Put(fk.residual);
@@ -281,8 +280,8 @@ void Statics(Outputs<T>& out) {
   const ArmGeometry<T> arm = generated::PrototypeArm<T>();
   for (int k = 0; k < core::kModuleCount; ++k) {
     const ModuleGeometry<T>& g = arm.module[k];
-    const auto s = core::ComputeCables(
-        g, core::ModuleRotation(g, PosedJoints(arm, k)));
+    const auto s =
+        core::ComputeCables(g, core::ModuleRotation(g, PosedJoints(arm, k)));
     const core::StructureMatrix<T> a = core::Structure(g, s);
     out.Put(core::Manipulability(g, s));
     out.PutAll(core::NullSpace(a));
@@ -305,8 +304,8 @@ core::RigidTransform<T> PosedToolPose(const ArmGeometry<T>& arm,
   for (int k = 0; k < core::kModuleCount; ++k) {
     rotation[k] = core::ModuleRotation(arm.module[k], PosedJoints(arm, k));
   }
-  return core::ToolPose(arm, rotation[core::kShoulder],
-                        rotation[core::kElbow], rotation[core::kWrist]);
+  return core::ToolPose(arm, rotation[core::kShoulder], rotation[core::kElbow],
+                        rotation[core::kWrist]);
 }
 
 // The arm IK (3.36-3.43) of the posed tool pose at a given theta_os2: its
@@ -392,8 +391,7 @@ inline constexpr Scenario<T> kScenarios[] = {
     {"tension-closure verdicts", &ClosureVerdicts<T>, 0.0f, 0.0f},
     {"tool pose, smallest rotation", &ToolPoseAndRotations<T>, 1e-3f, 1e-5f},
     {"elbow FK round trip", &ElbowFkRoundTrip<T>, 1e-3f, 0.0f},
-    {"shoulder and wrist FK round trip", &SphericalFkRoundTrip<T>, 1e-3f,
-     0.0f},
+    {"shoulder and wrist FK round trip", &SphericalFkRoundTrip<T>, 1e-3f, 0.0f},
     {"tilt-and-torsion maps", &TiltTorsionMaps<T>, 1e-4f, 1e-4f},
     {"SE(3) exp, log, Ad, ad", &LieMaps<T>, 1e-4f, 1e-4f},
     {"module, numeric and arm FK", &ModuleAndArmFk<T>, 1e-3f, 0.0f},

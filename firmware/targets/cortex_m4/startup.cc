@@ -48,7 +48,10 @@ __attribute__((section(".vectors"), used)) const Handler kVectors[16] = {
     FaultHandler,  // MemManage
     FaultHandler,  // BusFault
     FaultHandler,  // UsageFault
-    nullptr,       nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     FaultHandler,  // SVCall
     FaultHandler,  // DebugMonitor
     nullptr,

@@ -6,14 +6,14 @@
 #ifndef CDRA_TESTS_FIRMWARE_APP_APP_HARNESS_H_
 #define CDRA_TESTS_FIRMWARE_APP_APP_HARNESS_H_
 
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "cable_plant.h"
 #include "can_hex.h"
@@ -97,8 +97,14 @@ class AppHarness {
   }
   // An expedited SDO upload of up to 4 bytes.
   uint32_t Read(uint16_t index, uint8_t sub) {
-    uint8_t d[8] = {0x40, static_cast<uint8_t>(index),
-                    static_cast<uint8_t>(index >> 8), sub, 0, 0, 0, 0};
+    uint8_t d[8] = {0x40,
+                    static_cast<uint8_t>(index),
+                    static_cast<uint8_t>(index >> 8),
+                    sub,
+                    0,
+                    0,
+                    0,
+                    0};
     const hal::CanFrame r = Transfer(d);
     EXPECT_NE(r.data[0], 0x80) << "abort " << std::hex << Word(r);
     return Word(r);
@@ -129,7 +135,8 @@ class AppHarness {
   std::vector<uint16_t> EmcyCodes(size_t from = 0) const {
     std::vector<uint16_t> out;
     for (const SentFrame& s : SentWithId(0x80u + node_id_, from)) {
-      out.push_back(static_cast<uint16_t>(s.frame.data[0] | s.frame.data[1] << 8));
+      out.push_back(
+          static_cast<uint16_t>(s.frame.data[0] | s.frame.data[1] << 8));
     }
     return out;
   }
@@ -177,8 +184,8 @@ class AppHarness {
     if (!app) return;
     const app::CableUnits& units = app->controller().units();
     for (int i = 0; i < 8; ++i) {
-      sensors.volts[i] = motors.enabled ? units.Tension(motors.torque[i]) / 25.0f
-                                        : 0.0f;
+      sensors.volts[i] =
+          motors.enabled ? units.Tension(motors.torque[i]) / 25.0f : 0.0f;
     }
   }
 };

@@ -1,11 +1,11 @@
 // The application as a whole, over its CAN port (app_harness.h).
 #include "cdra/app/app.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-
-#include <gtest/gtest.h>
 
 #include "app_harness.h"
 #include "cdra/core/cable_kinematics.h"
@@ -39,13 +39,15 @@ TEST(App, BootsWithTheFactoryGeometryOfItsNodeId) {
     EXPECT_EQ(h.Read(0x2000, 2), static_cast<uint32_t>(module.cables()));
     EXPECT_EQ(h.Read(0x2000, 3), id);  // role
     EXPECT_FLOAT_EQ(h.ReadFloat(0x2013, 1), module.platform(0, 0));
-    const float home = core::CableLengths(module, core::Mat3<float>::Identity().eval())(0);
+    const float home =
+        core::CableLengths(module, core::Mat3<float>::Identity().eval())(0);
     EXPECT_FLOAT_EQ(h.ReadFloat(0x2016, 1), home);
     EXPECT_EQ(h.app->parameter_error(), ParamError::kOk);
     EXPECT_EQ(h.Statusword(), 0x0240);  // switch on disabled, remote
     // At home: cable lengths in 0.01 mm, the FK pose at zero.
     h.Run(20);
-    EXPECT_EQ(h.Read(0x2200, 1), static_cast<uint32_t>(std::lround(home / 0.01f)));
+    EXPECT_EQ(h.Read(0x2200, 1),
+              static_cast<uint32_t>(std::lround(home / 0.01f)));
     EXPECT_EQ(h.Read(0x2203, 0), 0u);  // FK residual
   }
 }
@@ -77,7 +79,8 @@ TEST(App, EnablingPowersTheDrivesAndHoldsTheCables) {
   const Parameters p = testing::FactoryParameters(1);
   const CableUnits units(p);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_GE(units.Tension(h.motors.torque[i]), p.limits.min_tension_n - 1e-3f);
+    EXPECT_GE(units.Tension(h.motors.torque[i]),
+              p.limits.min_tension_n - 1e-3f);
   }
   EXPECT_GT(h.app->driven_steps(), 90u);
   EXPECT_EQ(h.app->drive().latched(), 0);
@@ -231,7 +234,8 @@ TEST(App, ConfigurationIsRefusedWhileTheDrivesAreOn) {
   EXPECT_EQ(h.Set<int16_t>(0x2102, 1, 2000), 0u);  // a process value is fine
   h.Controlword(0x00);
   EXPECT_EQ(h.Set<float>(0x2060, 3, 9.0f), 0u);
-  EXPECT_FLOAT_EQ(h.app->controller().parameters().limits.following_error_mm, 9.0f);
+  EXPECT_FLOAT_EQ(h.app->controller().parameters().limits.following_error_mm,
+                  9.0f);
 }
 
 TEST(App, EnumerationsOutsideTheirValuesAreRefused) {
@@ -269,15 +273,18 @@ TEST(App, TelemetryIsInTheEdsUnits) {
   // The encoders where the elbow at alpha = 0.3 rad puts them.
   core::JointVector<float> q(1);
   q(0) = 0.3f;
-  const core::CableVector<float> l = core::CableLengths(g, core::ModuleRotation(g, q));
+  const core::CableVector<float> l =
+      core::CableLengths(g, core::ModuleRotation(g, q));
   for (int i = 0; i < 2; ++i) {
     h.encoders.counts[i] = units.Counts(l(i), 0, p.geometry.home_length_mm[i]);
   }
   h.echo_tensions = false;
   h.sensors.volts[1] = 1.5f;  // 37.5 N at 25 N/V
   h.Run(20);
-  const float length0 = units.LengthMm(h.encoders.counts[0], 0, p.geometry.home_length_mm[0]);
-  EXPECT_EQ(h.Read(0x2200, 1), static_cast<uint32_t>(std::lround(length0 / 0.01f)));
+  const float length0 =
+      units.LengthMm(h.encoders.counts[0], 0, p.geometry.home_length_mm[0]);
+  EXPECT_EQ(h.Read(0x2200, 1),
+            static_cast<uint32_t>(std::lround(length0 / 0.01f)));
   EXPECT_EQ(static_cast<int16_t>(h.Read(0x2201, 2)), 3750);
   EXPECT_NEAR(static_cast<int16_t>(h.Read(0x2202, 1)), 3000, 3);  // 1e-4 rad
   EXPECT_LT(h.Read(0x2203, 0), 2u);  // FK residual under 0.02 mm
@@ -296,8 +303,9 @@ TEST(App, CaptureOnSyncLatchesTheCableLengths) {
   h.Sync();
   EXPECT_EQ(h.Read(0x2210, 0), 2u);
   const Parameters p = testing::FactoryParameters(1);
-  EXPECT_FLOAT_EQ(h.ReadFloat(0x2211, 3),
-                  p.geometry.home_length_mm[2] + 1000.0f * CableUnits(p).mm_per_count());
+  EXPECT_FLOAT_EQ(
+      h.ReadFloat(0x2211, 3),
+      p.geometry.home_length_mm[2] + 1000.0f * CableUnits(p).mm_per_count());
   EXPECT_FLOAT_EQ(h.ReadFloat(0x2211, 1), p.geometry.home_length_mm[0]);
 }
 
@@ -343,7 +351,8 @@ TEST(App, TheModeOfOperationIsShownAndSwitchable) {
 TEST(App, JointSetpointsOverThePdosMoveTheModule) {
   AppHarness h(2);
   const Parameters p = testing::FactoryParameters(2);
-  h.plant = std::make_unique<testing::CablePlant>(p, testing::CablePlant::Config{});
+  h.plant =
+      std::make_unique<testing::CablePlant>(p, testing::CablePlant::Config{});
   h.plant->Write(&h.encoders, &h.sensors);
   h.Boot();
   h.HostHeartbeat();
@@ -364,15 +373,16 @@ TEST(App, JointSetpointsOverThePdosMoveTheModule) {
     if (cycle % 25 == 0) h.Receive(0x77F, "05");
     h.Run(4);
   }
-  EXPECT_EQ(h.app->drive().latched(), 0) << FirstFaultCode(h.app->drive().latched());
+  EXPECT_EQ(h.app->drive().latched(), 0)
+      << FirstFaultCode(h.app->drive().latched());
   const std::vector<testing::SentFrame> tpdo = h.SentWithId(0x182);
   ASSERT_GT(tpdo.size(), 700u);  // one per SYNC
   const hal::CanFrame& last = tpdo.back().frame;
   EXPECT_EQ((last.data[0] | last.data[1] << 8) & 0x027F, 0x0237);
   const int16_t alpha = static_cast<int16_t>(last.data[2] | last.data[3] << 8);
   EXPECT_NEAR(alpha * 1e-4, 0.8, 0.03);
-  const core::JointVector<double> plant_q =
-      core::ModuleJoints(ModuleGeometryOf(p).Cast<double>(), h.plant->rotation());
+  const core::JointVector<double> plant_q = core::ModuleJoints(
+      ModuleGeometryOf(p).Cast<double>(), h.plant->rotation());
   EXPECT_NEAR(plant_q(0), 0.8, 0.03);
 }
 

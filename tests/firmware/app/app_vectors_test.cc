@@ -2,11 +2,11 @@
 // (protocol/vectors, converted by app_vectors.py) against the whole
 // application: the CiA 402 drive over SDO, capture-on-SYNC, the SDO aborts
 // of the application's vetoes and the safe state on heartbeat loss.
+#include <gtest/gtest.h>
+
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "app_harness.h"
 #include "cdra/app/drive_state_machine.h"
@@ -136,10 +136,10 @@ TEST_P(AppVectors, Replay) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Protocol, AppVectors,
-                         ::testing::ValuesIn(
-                             testing::LoadVectors(CDRA_APP_VECTOR_STEPS)),
-                         testing::VectorTestName);
+INSTANTIATE_TEST_SUITE_P(
+    Protocol, AppVectors,
+    ::testing::ValuesIn(testing::LoadVectors(CDRA_APP_VECTOR_STEPS)),
+    testing::VectorTestName);
 
 // The conversion found what it should: the application's vectors exist.
 TEST(AppVectorsFile, HasTheApplicationsVectors) {

@@ -1,8 +1,8 @@
 #include "cdra/app/cable_loop.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "test_parameters.h"
 
@@ -27,10 +27,9 @@ TEST(CableLoop, UnclippedItIsAPdWithRateFeedForward) {
   CableLoop loop(p);
   // Cable 0: 2 mm too long, paying out at 10 mm/s, reference still.
   // Cable 1: 1 mm too short, reference winding in at 20 mm/s.
-  const CableLoopOutput out =
-      loop.Position(V({102.0f, 49.0f}), V({10.0f, 0.0f}), V({100.0f, 50.0f}),
-                    V({0.0f, -20.0f}), V({30.0f, 30.0f}), NoNullSpace(2),
-                    1e-3f);
+  const CableLoopOutput out = loop.Position(
+      V({102.0f, 49.0f}), V({10.0f, 0.0f}), V({100.0f, 50.0f}),
+      V({0.0f, -20.0f}), V({30.0f, 30.0f}), NoNullSpace(2), 1e-3f);
   EXPECT_NEAR(out.tension(0), 30.0f + 5.0f * 2.0f + 0.1f * 10.0f, 1e-4f);
   EXPECT_NEAR(out.tension(1), 30.0f - 5.0f * 1.0f + 0.1f * 20.0f, 1e-4f);
   EXPECT_FALSE(out.speed_limited);
@@ -43,17 +42,15 @@ TEST(CableLoop, TensionsAreClippedToTheirBounds) {
   // 50 mm too long: 250 N of P term; 10 mm too short: -50 N.
   const CableLoopOutput out =
       loop.Position(V({150.0f, 40.0f}), V({0.0f, 0.0f}), V({100.0f, 50.0f}),
-                    V({0.0f, 0.0f}), V({30.0f, 30.0f}), NoNullSpace(2),
-                    1e-3f);
-  EXPECT_FLOAT_EQ(out.tension(0), p.CommandMaxTension());  // 200 N
+                    V({0.0f, 0.0f}), V({30.0f, 30.0f}), NoNullSpace(2), 1e-3f);
+  EXPECT_FLOAT_EQ(out.tension(0), p.CommandMaxTension());   // 200 N
   EXPECT_FLOAT_EQ(out.tension(1), p.limits.min_tension_n);  // 5 N
   EXPECT_TRUE(out.tension_limited);
   EXPECT_FALSE(out.speed_limited);
   // A feed-forward outside the bounds is clipped too.
-  const CableLoopOutput ff =
-      loop.Position(V({100.0f, 50.0f}), V({0.0f, 0.0f}), V({100.0f, 50.0f}),
-                    V({0.0f, 0.0f}), V({1000.0f, -5.0f}), NoNullSpace(2),
-                    1e-3f);
+  const CableLoopOutput ff = loop.Position(
+      V({100.0f, 50.0f}), V({0.0f, 0.0f}), V({100.0f, 50.0f}), V({0.0f, 0.0f}),
+      V({1000.0f, -5.0f}), NoNullSpace(2), 1e-3f);
   EXPECT_FLOAT_EQ(ff.tension(0), p.CommandMaxTension());
   EXPECT_FLOAT_EQ(ff.tension(1), p.limits.min_tension_n);
 }
@@ -67,18 +64,16 @@ TEST(CableLoop, TheSpoolingSpeedIsGoverned) {
   const float kd = p.loop.position_kd;
   // Cable 0: 20 mm too long (100 N of P term) and already winding in at
   // v_max. Cable 1: 20 mm too short, paying out at v_max.
-  const CableLoopOutput out =
-      loop.Position(V({120.0f, 30.0f}), V({-vmax, vmax}), V({100.0f, 50.0f}),
-                    V({0.0f, 0.0f}), V({100.0f, 100.0f}), NoNullSpace(2),
-                    1e-3f);
+  const CableLoopOutput out = loop.Position(
+      V({120.0f, 30.0f}), V({-vmax, vmax}), V({100.0f, 50.0f}), V({0.0f, 0.0f}),
+      V({100.0f, 100.0f}), NoNullSpace(2), 1e-3f);
   EXPECT_TRUE(out.speed_limited);
   EXPECT_NEAR(out.tension(0), 100.0f - kd * vmax, 1e-3f);  // no push
   EXPECT_NEAR(out.tension(1), 100.0f + kd * vmax, 1e-3f);
   // Below v_max the push acts.
-  const CableLoopOutput slower =
-      loop.Position(V({120.0f, 30.0f}), V({-0.5f * vmax, 0.5f * vmax}),
-                    V({100.0f, 50.0f}), V({0.0f, 0.0f}), V({100.0f, 100.0f}),
-                    NoNullSpace(2), 1e-3f);
+  const CableLoopOutput slower = loop.Position(
+      V({120.0f, 30.0f}), V({-0.5f * vmax, 0.5f * vmax}), V({100.0f, 50.0f}),
+      V({0.0f, 0.0f}), V({100.0f, 100.0f}), NoNullSpace(2), 1e-3f);
   EXPECT_FALSE(slower.speed_limited);
   EXPECT_NEAR(slower.tension(0), 100.0f + 100.0f - 0.5f * kd * vmax, 1e-3f);
 }
@@ -98,7 +93,7 @@ TEST(CableLoop, TheIntegralWorksOnlyOnTheMotionPart) {
     b = motion.Position(V({101.0f, 99.0f}), V({0, 0}), V({100.0f, 100.0f}),
                         V({0, 0}), V({30.0f, 30.0f}), n, 1e-3f);
   }
-  EXPECT_NEAR(a.tension(0), 35.0f, 1e-3f);  // P only
+  EXPECT_NEAR(a.tension(0), 35.0f, 1e-3f);                 // P only
   EXPECT_NEAR(b.tension(0), 35.0f + 10.0f * 1.0f, 0.05f);  // + ki * 1 mm s
   EXPECT_NEAR(b.tension(1), 25.0f - 10.0f * 1.0f, 0.05f);
   motion.Reset();

@@ -10,9 +10,8 @@
 #ifndef CDRA_TESTS_FIRMWARE_APP_CABLE_PLANT_H_
 #define CDRA_TESTS_FIRMWARE_APP_CABLE_PLANT_H_
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "cdra/app/cable_units.h"
 #include "cdra/app/parameters.h"
@@ -25,16 +24,16 @@ namespace cdra::testing {
 class CablePlant {
  public:
   struct Config {
-    double drum_mass_kg = 1.6;         // 1e-5 kg m^2 rotor through 4:1, 10 mm
-    double drum_damping = 5.0;         // N s/m
+    double drum_mass_kg = 1.6;  // 1e-5 kg m^2 rotor through 4:1, 10 mm
+    double drum_damping = 5.0;  // N s/m
     // The thesis chose cables that stretch under 0.5 % at the maximum
     // tension (§5.2.1a): EA >= 250 N / 0.005 = 50 kN, here over 0.5 m of
     // cable from drum to platform. The drums measure the unstretched
     // length, so uneven tensions show in the FK residual: stiffness is what
     // keeps it under its 2 mm limit (0x2060 sub 4).
     double cable_stiffness = 100000.0;  // N/m
-    double inertia = 0.005;            // kg m^2
-    double platform_damping = 0.05;    // N m s/rad
+    double inertia = 0.005;             // kg m^2
+    double platform_damping = 0.05;     // N m s/rad
     double substep_s = 1e-4;
     bool locked_platform = false;  // held fixed, as in a homing clamp
     core::Vec3<double> load_nm = core::Vec3<double>::Zero();  // on the platform
@@ -107,9 +106,8 @@ class CablePlant {
       torque += t(i) * cs.unit.col(i).cross(cs.p.col(i));
     }
     for (int i = 0; i < m_; ++i) {
-      const double pull = motors.enabled
-                              ? double{motors.torque[i]} * belt_ / radius_m_
-                              : 0.0;
+      const double pull =
+          motors.enabled ? double{motors.torque[i]} * belt_ / radius_m_ : 0.0;
       const double acc =
           (t(i) - pull - c_.drum_damping * s_dot_(i)) / c_.drum_mass_kg;
       s_dot_(i) += acc * h;
@@ -117,7 +115,8 @@ class CablePlant {
     }
     if (c_.locked_platform) return;
     torque += c_.load_nm;
-    if (g_m_.type == core::JointType::kRevolute) torque = {0.0, torque.y(), 0.0};
+    if (g_m_.type == core::JointType::kRevolute)
+      torque = {0.0, torque.y(), 0.0};
     omega_ += (torque - c_.platform_damping * omega_) / c_.inertia * h;
     const double w = omega_.norm();
     if (w > 0.0) {

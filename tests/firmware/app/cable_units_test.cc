@@ -3,9 +3,9 @@
 // drum.
 #include "cdra/app/cable_units.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "test_parameters.h"
 

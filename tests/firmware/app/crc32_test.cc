@@ -1,8 +1,8 @@
 #include "cdra/app/crc32.h"
 
-#include <cstring>
-
 #include <gtest/gtest.h>
+
+#include <cstring>
 
 namespace cdra::app {
 namespace {

@@ -189,7 +189,7 @@ TEST(DriveStateMachine, FaultsLatchUntilResetWithTheCauseGone) {
     EXPECT_EQ(m.state(), S::kFaultReactionActive);
     EXPECT_FALSE(m.DrivesEnabled());
     EXPECT_EQ(m.Update(kFaultTensionHigh), 0);  // reported once
-    EXPECT_EQ(m.state(), S::kFault);  // 14
+    EXPECT_EQ(m.state(), S::kFault);            // 14
     EXPECT_EQ(m.latched(), kFaultTensionHigh);
     // The cause is still there: a reset does not clear it.
     m.WriteControlword(kFaultReset);
@@ -269,7 +269,7 @@ TEST(DriveStateMachine, QuickStopKeepsTheDrivesOnUntilDisableVoltage) {
   EXPECT_TRUE(m.QuickStopActive());
   EXPECT_TRUE(m.DrivesEnabled());
   EXPECT_FALSE(m.Statusword({}) & kSwQuickStop);  // bit 5 low: active
-  m.WriteControlword(kEnable);  // 16: a fresh enable
+  m.WriteControlword(kEnable);                    // 16: a fresh enable
   EXPECT_EQ(m.state(), S::kOperationEnabled);
   EXPECT_EQ(m.enable_count(), 2u);
   EXPECT_TRUE(m.Statusword({}) & kSwQuickStop);

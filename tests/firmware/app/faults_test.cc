@@ -4,12 +4,12 @@
 // "fault: true" code is one of them.
 #include "cdra/app/faults.h"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace cdra::app {
 namespace {
@@ -30,8 +30,10 @@ std::string Trim(std::string s) {
 // "- code:" starts an entry, then "name:", "register: [...]", "fault:").
 std::map<uint16_t, Declared> ReadErrorsYaml() {
   const std::map<std::string, uint8_t> bit = {
-      {"generic", canopen::kErrorGeneric}, {"current", canopen::kErrorCurrent},
-      {"voltage", canopen::kErrorVoltage}, {"temperature", canopen::kErrorTemperature},
+      {"generic", canopen::kErrorGeneric},
+      {"current", canopen::kErrorCurrent},
+      {"voltage", canopen::kErrorVoltage},
+      {"temperature", canopen::kErrorTemperature},
       {"communication", canopen::kErrorCommunication},
       {"device_profile", canopen::kErrorDeviceProfile},
       {"manufacturer", canopen::kErrorManufacturer}};

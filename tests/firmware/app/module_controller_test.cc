@@ -5,15 +5,15 @@
 // speed limit.
 #include "cdra/app/module_controller.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <random>
 
-#include <gtest/gtest.h>
-
 #include "cable_plant.h"
-#include "cdra/core/cable_kinematics.h"
 #include "cdra/app/pretension.h"
+#include "cdra/core/cable_kinematics.h"
 #include "cdra/core/module_joints.h"
 #include "fake_hal.h"
 #include "test_parameters.h"
@@ -27,8 +27,7 @@ using testing::FactoryParameters;
 constexpr float kDt = 1e-3f;  // the 1 kHz control task
 
 struct Rig {
-  explicit Rig(const Parameters& params,
-               SetpointGenerator::Limits limits = {})
+  explicit Rig(const Parameters& params, SetpointGenerator::Limits limits = {})
       : p(params), plant(p, CablePlant::Config{}) {
     plant.Write(&encoders, &sensors);
     controller.Configure(p, limits, encoders);
@@ -92,8 +91,8 @@ double JointDistance(const core::JointVector<double>& a,
                      const core::JointVector<float>& b) {
   // Compare rotations, not angles: phi is ill-conditioned near theta = 0.
   core::ModuleGeometry<double> g;
-  g.type = a.size() == 1 ? core::JointType::kRevolute
-                         : core::JointType::kSpherical;
+  g.type =
+      a.size() == 1 ? core::JointType::kRevolute : core::JointType::kSpherical;
   const core::Mat3<double> d =
       core::ModuleRotation(g, a).transpose() *
       core::ModuleRotation(g, core::JointVector<double>(b.cast<double>()));
@@ -174,8 +173,9 @@ TEST(ModuleController, IntegralActionRemovesTheSteadyStateError) {
     EXPECT_LT(JointDistance(rig.PlantJoints(), target), 0.2 * M_PI / 180)
         << int{node};
     const core::CableVector<double> t = rig.plant.Tensions();
-    EXPECT_GT(t.minCoeff(), 0.5 * kPretensionFraction *
-                                (p.CommandMaxTension() - p.limits.min_tension_n))
+    EXPECT_GT(t.minCoeff(),
+              0.5 * kPretensionFraction *
+                  (p.CommandMaxTension() - p.limits.min_tension_n))
         << int{node};
   }
 }
@@ -306,7 +306,8 @@ TEST(ModuleController, SlackIsTakenUpBeforePositionControlStarts) {
         << int{node};
     EXPECT_LT(rig.controller.following().cwiseAbs().maxCoeff(),
               rig.p.limits.following_error_mm);
-    EXPECT_GE(rig.plant.Tensions().minCoeff(), 0.9 * rig.p.limits.min_tension_n);
+    EXPECT_GE(rig.plant.Tensions().minCoeff(),
+              0.9 * rig.p.limits.min_tension_n);
     EXPECT_GE(rig.min_command, rig.p.limits.min_tension_n);
     EXPECT_LE(rig.max_command, rig.p.CommandMaxTension());
   }
@@ -388,22 +389,22 @@ TEST(ModuleController, UnsafeJointSetpointsAreRefused) {
             SetpointResult::kOutOfLimits);
   Rig shoulder(FactoryParameters(testing::kShoulder));
   shoulder.controller.Engage(Mode::kJointAngles);
-  EXPECT_EQ(shoulder.controller.SetJointTarget(Joints({0.0f, 0.5f, 1.7f}),
-                                               &joint),
-            SetpointResult::kOutOfLimits);
+  EXPECT_EQ(
+      shoulder.controller.SetJointTarget(Joints({0.0f, 0.5f, 1.7f}), &joint),
+      SetpointResult::kOutOfLimits);
   EXPECT_EQ(joint, 2);  // |sigma| <= 90 deg
-  EXPECT_EQ(shoulder.controller.SetJointTarget(Joints({0.0f, 2.5f, 0.0f}),
-                                               &joint),
-            SetpointResult::kOutOfLimits);
+  EXPECT_EQ(
+      shoulder.controller.SetJointTarget(Joints({0.0f, 2.5f, 0.0f}), &joint),
+      SetpointResult::kOutOfLimits);
   EXPECT_EQ(joint, 1);  // theta <= 140 deg
   EXPECT_EQ(Target(shoulder.controller, Joints({0.0f, 0.5f, 0.0f})),
             SetpointResult::kAccepted);
   // Within the wrist's limits (theta <= 90 deg) but not tension-closed.
   Rig wrist(FactoryParameters(testing::kWrist));
   wrist.controller.Engage(Mode::kJointAngles);
-  EXPECT_EQ(wrist.controller.SetJointTarget(Joints({-1.0f, 1.5f, -0.4f}),
-                                            &joint),
-            SetpointResult::kNotTensionClosed);
+  EXPECT_EQ(
+      wrist.controller.SetJointTarget(Joints({-1.0f, 1.5f, -0.4f}), &joint),
+      SetpointResult::kNotTensionClosed);
   EXPECT_EQ(joint, -1);
   // Joint setpoints mean nothing in mode -2.
   wrist.controller.Engage(Mode::kCableLengths);

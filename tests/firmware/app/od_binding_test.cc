@@ -1,9 +1,9 @@
 #include "cdra/app/od_binding.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "test_parameters.h"
 

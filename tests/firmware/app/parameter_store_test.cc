@@ -1,9 +1,9 @@
 #include "cdra/app/parameter_store.h"
 
+#include <gtest/gtest.h>
+
 #include <cstring>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "cdra/app/crc32.h"
 #include "fake_hal.h"
@@ -151,7 +151,8 @@ TEST(ParameterStore, ATornSaveAtEveryByteLoadsThePreviousOrTheNewValues) {
       {
         ParameterStore store(before);
         for (int k = 1; k <= history; ++k) {
-          ASSERT_TRUE(store.Save(Image(static_cast<uint8_t>(k)).data(), kImage));
+          ASSERT_TRUE(
+              store.Save(Image(static_cast<uint8_t>(k)).data(), kImage));
         }
       }
       const Bytes previous = Image(static_cast<uint8_t>(history));

@@ -1,8 +1,8 @@
 #include "cdra/app/parameters.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/generated/prototype_arm.h"
@@ -87,7 +87,8 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
          }
        },
        ParamError::kGeometry},
-      {"home length 0", [](Parameters* p) { p->geometry.home_length_mm[5] = 0; },
+      {"home length 0",
+       [](Parameters* p) { p->geometry.home_length_mm[5] = 0; },
        ParamError::kGeometry},
       {"empty range",
        [](Parameters* p) {

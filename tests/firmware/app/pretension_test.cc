@@ -97,9 +97,9 @@ TEST(Pretension, ContinuousAlongAPath) {
       Pretension(NullProjector(g, Rot(g, {0, 0, 0})), levels, 200.0f);
   for (int k = 1; k <= 1000; ++k) {
     const float s = 1e-3f * static_cast<float>(k);
-    const CableVector<float> t = Pretension(
-        NullProjector(g, Rot(g, {-1.0f * s, 0.8f * s, -0.4f * s})), levels,
-        200.0f);
+    const CableVector<float> t =
+        Pretension(NullProjector(g, Rot(g, {-1.0f * s, 0.8f * s, -0.4f * s})),
+                   levels, 200.0f);
     ASSERT_LT((t - last).cwiseAbs().maxCoeff(), 1.0f) << k;
     last = t;
   }

@@ -1,8 +1,8 @@
 #include "cdra/app/rate_estimator.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace cdra::app {
 namespace {
@@ -22,7 +22,8 @@ TEST(RateEstimator, SettlesOnAConstantRate) {
     const float exact = 200.0f + 0.1f * static_cast<float>(k);  // mm, 1 ms
     l(0) = std::round(exact / count) * count;
     r.Update(l, 1e-3f);
-    if (k > 100) worst_late = std::fmax(worst_late, std::fabs(r.rate()(0) - 100.0f));
+    if (k > 100)
+      worst_late = std::fmax(worst_late, std::fabs(r.rate()(0) - 100.0f));
   }
   EXPECT_LT(worst_late, 2.0f);
 }
@@ -32,7 +33,8 @@ TEST(RateEstimator, FollowsWithItsTimeConstant) {
   RateEstimator r(100.0f);
   CableVector<float> l = CableVector<float>::Zero(2);
   r.Reset(l);
-  const int tau_steps = static_cast<int>(std::lround(1.0 / (2 * M_PI * 100.0) / 1e-3));
+  const int tau_steps =
+      static_cast<int>(std::lround(1.0 / (2 * M_PI * 100.0) / 1e-3));
   for (int k = 1; k <= tau_steps; ++k) {
     l(0) = 0.05f * static_cast<float>(k);  // 50 mm/s from now on
     r.Update(l, 1e-3f);

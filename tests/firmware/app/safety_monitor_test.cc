@@ -1,9 +1,9 @@
 #include "cdra/app/safety_monitor.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "test_parameters.h"
 
@@ -28,8 +28,10 @@ struct Inputs {
     in.pose_known = true;
     in.fk_residual = 0.1f;
     in.joints = &joints;
-    if (m == 2) joints(0) = 0.5f;
-    else joints << 0.0f, 0.5f, 0.0f;
+    if (m == 2)
+      joints(0) = 0.5f;
+    else
+      joints << 0.0f, 0.5f, 0.0f;
   }
   SafetyInputs in;
   CableVector<float> tension;
@@ -141,7 +143,8 @@ TEST(SafetyMonitor, TheFkResidualIsASensorConsistencyCheck) {
   x.in.drives_on = x.in.operation_enabled = false;
   EXPECT_EQ(s.Check(x.in, kDt), 0);
   x.in.drives_on = x.in.operation_enabled = true;
-  EXPECT_EQ(s.Check(x.in, kDt), 0);  // just enabled: the slack is being taken up
+  EXPECT_EQ(s.Check(x.in, kDt),
+            0);  // just enabled: the slack is being taken up
   for (float t = 0.0f; t < kResidualSettleS; t += kDt) s.Check(x.in, kDt);
   EXPECT_EQ(s.Check(x.in, kDt), kFaultFkResidual);
   EXPECT_FLOAT_EQ(s.Detail(kFaultFkResidual).value,

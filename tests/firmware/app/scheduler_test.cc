@@ -1,8 +1,8 @@
 #include "cdra/app/scheduler.h"
 
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "fake_hal.h"
 

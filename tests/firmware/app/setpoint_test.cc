@@ -1,8 +1,8 @@
 #include "cdra/app/setpoint.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "cdra/core/cable_kinematics.h"
 #include "test_parameters.h"

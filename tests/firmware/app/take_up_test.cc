@@ -1,9 +1,9 @@
 #include "cdra/app/take_up.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace cdra::app {
 namespace {
@@ -42,15 +42,16 @@ TEST(TakeUp, ASlackMovingOrUnreadableCableKeepsItGoing) {
     float tension;
     float rate;
   };
-  for (const Bad& b : {Bad{0.99f * taut, 0.0f}, Bad{20.0f, 1.1f * kTakeUpRestMmS},
-                       Bad{20.0f, -1.1f * kTakeUpRestMmS},
-                       Bad{std::numeric_limits<float>::quiet_NaN(), 0.0f}}) {
+  for (const Bad& b :
+       {Bad{0.99f * taut, 0.0f}, Bad{20.0f, 1.1f * kTakeUpRestMmS},
+        Bad{20.0f, -1.1f * kTakeUpRestMmS},
+        Bad{std::numeric_limits<float>::quiet_NaN(), 0.0f}}) {
     TakeUp t;
     t.Start();
     tension(1) = b.tension;
     rate(1) = b.rate;
-    EXPECT_EQ(StepsToFinish(&t, tension, rate, 1000), -1) << b.tension << " N "
-                                                          << b.rate << " mm/s";
+    EXPECT_EQ(StepsToFinish(&t, tension, rate, 1000), -1)
+        << b.tension << " N " << b.rate << " mm/s";
     EXPECT_TRUE(t.active());
   }
 }
@@ -61,7 +62,8 @@ TEST(TakeUp, ADipRestartsTheHold) {
   const CableVector<float> rest = CableVector<float>::Zero(2);
   const CableVector<float> taut = CableVector<float>::Constant(2, 20.0f);
   const int hold = static_cast<int>(std::lround(kTakeUpHoldS / kDt));
-  for (int k = 0; k < hold - 1; ++k) ASSERT_FALSE(t.Step(taut, rest, kMin, kDt));
+  for (int k = 0; k < hold - 1; ++k)
+    ASSERT_FALSE(t.Step(taut, rest, kMin, kDt));
   EXPECT_FALSE(t.Step(CableVector<float>::Zero(2), rest, kMin, kDt));
   EXPECT_EQ(StepsToFinish(&t, taut, rest, 1000), hold);
 }

@@ -148,8 +148,14 @@ class NodeHarness {
 
 // Expedited SDO requests, as hex, for the common cases.
 inline std::string UploadRequest(uint16_t index, uint8_t sub) {
-  uint8_t r[8] = {0x40, static_cast<uint8_t>(index),
-                  static_cast<uint8_t>(index >> 8), sub, 0, 0, 0, 0};
+  uint8_t r[8] = {0x40,
+                  static_cast<uint8_t>(index),
+                  static_cast<uint8_t>(index >> 8),
+                  sub,
+                  0,
+                  0,
+                  0,
+                  0};
   return Hex(r, 8);
 }
 
@@ -157,24 +163,38 @@ inline std::string DownloadRequest(uint16_t index, uint8_t sub,
                                    const std::string& data_hex) {
   const std::vector<uint8_t> d = Bytes(data_hex);
   uint8_t r[8] = {static_cast<uint8_t>(0x23 | (4 - d.size()) << 2),
-                  static_cast<uint8_t>(index), static_cast<uint8_t>(index >> 8),
-                  sub, 0, 0, 0, 0};
+                  static_cast<uint8_t>(index),
+                  static_cast<uint8_t>(index >> 8),
+                  sub,
+                  0,
+                  0,
+                  0,
+                  0};
   std::memcpy(r + 4, d.data(), d.size());
   return Hex(r, 8);
 }
 
 inline std::string AbortResponse(uint16_t index, uint8_t sub, uint32_t code) {
-  uint8_t r[8] = {0x80, static_cast<uint8_t>(index),
-                  static_cast<uint8_t>(index >> 8), sub,
-                  static_cast<uint8_t>(code), static_cast<uint8_t>(code >> 8),
+  uint8_t r[8] = {0x80,
+                  static_cast<uint8_t>(index),
+                  static_cast<uint8_t>(index >> 8),
+                  sub,
+                  static_cast<uint8_t>(code),
+                  static_cast<uint8_t>(code >> 8),
                   static_cast<uint8_t>(code >> 16),
                   static_cast<uint8_t>(code >> 24)};
   return Hex(r, 8);
 }
 
 inline std::string DownloadResponse(uint16_t index, uint8_t sub) {
-  uint8_t r[8] = {0x60, static_cast<uint8_t>(index),
-                  static_cast<uint8_t>(index >> 8), sub, 0, 0, 0, 0};
+  uint8_t r[8] = {0x60,
+                  static_cast<uint8_t>(index),
+                  static_cast<uint8_t>(index >> 8),
+                  sub,
+                  0,
+                  0,
+                  0,
+                  0};
   return Hex(r, 8);
 }
 

@@ -135,8 +135,8 @@ TEST(StoreRestoreWithoutPersistence, FailsCleanly) {
   testing::FakeCanPort port(clock);
   Node node(port, clock, 1, d.od());
   node.Start();
-  port.inbox.push_back(hal::CanFrame{0x601, 8, {0x23, 0x10, 0x10, 0x01,
-                                                0x73, 0x61, 0x76, 0x65}});
+  port.inbox.push_back(hal::CanFrame{
+      0x601, 8, {0x23, 0x10, 0x10, 0x01, 0x73, 0x61, 0x76, 0x65}});
   node.Poll();
   ASSERT_EQ(port.sent.size(), 2u);
   EXPECT_EQ(testing::Hex(port.sent[1].frame),

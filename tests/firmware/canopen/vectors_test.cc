@@ -78,8 +78,8 @@ class Replay {
       uint32_t value = 0;
       w >> std::hex >> code >> bits >> std::dec >> item >> value;
       h_.node.RaiseError(static_cast<uint16_t>(code),
-                         static_cast<uint8_t>(bits),
-                         static_cast<uint8_t>(item), value);
+                         static_cast<uint8_t>(bits), static_cast<uint8_t>(item),
+                         value);
     } else if (op == "clear") {
       unsigned code = 0;
       w >> std::hex >> code;
@@ -105,9 +105,8 @@ class Replay {
   // window (whole ms after the previous frame); frames with other ids may
   // come between.
   void Expect(const ExpectStep& e) {
-    const uint32_t wait_ms = e.within_ms >= 0
-                                 ? static_cast<uint32_t>(e.within_ms)
-                                 : kDefaultWaitMs;
+    const uint32_t wait_ms =
+        e.within_ms >= 0 ? static_cast<uint32_t>(e.within_ms) : kDefaultWaitMs;
     for (uint32_t waited = 0;; ++waited) {
       if (const testing::SentFrame* s =
               testing::NextWithId(h_.port.sent, e.id, &seen_)) {
@@ -141,10 +140,10 @@ TEST_P(VectorTest, Replays) {
   Replay(v).Run();
 }
 
-INSTANTIATE_TEST_SUITE_P(Protocol, VectorTest,
-                         ::testing::ValuesIn(
-                             testing::LoadVectors(CDRA_VECTOR_STEPS)),
-                         testing::VectorTestName);
+INSTANTIATE_TEST_SUITE_P(
+    Protocol, VectorTest,
+    ::testing::ValuesIn(testing::LoadVectors(CDRA_VECTOR_STEPS)),
+    testing::VectorTestName);
 
 TEST(VectorFile, HasEveryService) {
   // A guard against an empty or unreadable conversion.

@@ -61,8 +61,7 @@ class FakeCanPort : public hal::CanPort {
 // bytes a write covers are erased (0xFF) before they are programmed.
 class FakeStorage : public hal::Storage {
  public:
-  explicit FakeStorage(size_t size, uint8_t fill = 0xFF)
-      : bytes(size, fill) {}
+  explicit FakeStorage(size_t size, uint8_t fill = 0xFF) : bytes(size, fill) {}
 
   size_t Size() const override { return bytes.size(); }
   bool Read(size_t offset, void* data, size_t size) const override {

@@ -36,10 +36,10 @@
 namespace cdra::app {
 
 struct AppConfig {
-  uint8_t node_id = 1;                       // 1..127, from the board
-  uint32_t control_period_us = 1000;         // the loops' rate
-  uint32_t housekeeping_period_us = 10000;   // FK and pose telemetry
-  float max_joint_rate_rad_s = 1.0f;         // setpoint rate limit (mode -1)
+  uint8_t node_id = 1;                      // 1..127, from the board
+  uint32_t control_period_us = 1000;        // the loops' rate
+  uint32_t housekeeping_period_us = 10000;  // FK and pose telemetry
+  float max_joint_rate_rad_s = 1.0f;        // setpoint rate limit (mode -1)
 };
 
 class App : public canopen::NodeListener {

@@ -58,7 +58,7 @@ const char* ToString(DriveState s);
 // The device-control commands of a controlword (CiA 402 table "command
 // coding"). kSwitchOn is also "disable operation" (same bits, 0xxx 0111).
 enum class DriveCommand : uint8_t {
-  kNone,  // a bit pattern that is no command
+  kNone,             // a bit pattern that is no command
   kShutdown,         // 0xxx x110
   kSwitchOn,         // 0xxx 0111
   kEnableOperation,  // 0xxx 1111 (switch on + enable operation)

@@ -56,12 +56,10 @@ constexpr FaultInfo Describe(Fault f) {
               "joint_limit"};
     case kFaultFollowing:
       return {canopen::kEmcyFollowingError,
-              canopen::kEmcyFollowingErrorRegister,
-              "following_error"};
+              canopen::kEmcyFollowingErrorRegister, "following_error"};
     case kFaultParameters:
       return {canopen::kEmcyParameterError,
-              canopen::kEmcyParameterErrorRegister,
-              "parameter_error"};
+              canopen::kEmcyParameterErrorRegister, "parameter_error"};
   }
   return {0x1000, canopen::kErrorGeneric, "generic"};
 }

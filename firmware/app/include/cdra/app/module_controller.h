@@ -48,8 +48,8 @@ struct ModuleMeasurement {
   bool fk_ran = false;               // EstimatePose ran since Configure
   bool pose_known = false;           // the last FK found a pose
   core::Mat3<float> rotation = core::Mat3<float>::Identity();
-  core::JointVector<float> joints;   // alpha, or (phi, theta, sigma)
-  float fk_residual = 0.0f;          // mm, +inf if no pose fits
+  core::JointVector<float> joints;  // alpha, or (phi, theta, sigma)
+  float fk_residual = 0.0f;         // mm, +inf if no pose fits
 };
 
 class ModuleController {
@@ -93,12 +93,13 @@ class ModuleController {
   // Setpoints; see SetpointGenerator. Ignored outside their mode. While
   // taking up, the latest accepted one is started once the cables are taut
   // (so that a setpoint sent with the enable is not lost).
-  SetpointResult SetJointTarget(const core::JointVector<float>& q,
-                                int* joint);
+  SetpointResult SetJointTarget(const core::JointVector<float>& q, int* joint);
   bool SetLengthTarget(const core::CableVector<float>& l);
   // Tension setpoints (mode -3), and the pre-tension of the position modes.
   void SetTensionTarget(const core::CableVector<float>& t);
-  void set_interpolation(float seconds) { setpoint_.set_interpolation(seconds); }
+  void set_interpolation(float seconds) {
+    setpoint_.set_interpolation(seconds);
+  }
 
   // One control step of dt seconds: advances the reference, runs the loops
   // and commands every motor.
@@ -108,7 +109,9 @@ class ModuleController {
   const CableLoopOutput& output() const { return out_; }
   // l - l_ref of every cable (position control), else zeros.
   const core::CableVector<float>& following() const { return following_; }
-  bool position_control() const { return mode_ != Mode::kCableTensions || hold_; }
+  bool position_control() const {
+    return mode_ != Mode::kCableTensions || hold_;
+  }
   bool target_reached() const;
   bool limited() const;
 

@@ -17,8 +17,8 @@
 //   rigid pose by more than 0x2060 sub 4, or no pose fits at all; checked
 //   whenever the module is configured.
 // - joint limit: a measured angle beyond 0x2020/0x2021 by more than
-//   kJointLimitMarginRad while the drives are on past the take-up (the elbow rests on its
-//   lower limit, alpha = 0, so the margin absorbs sensor noise).
+//   kJointLimitMarginRad while the drives are on past the take-up (the elbow
+//   rests on its lower limit, alpha = 0, so the margin absorbs sensor noise).
 #ifndef CDRA_APP_SAFETY_MONITOR_H_
 #define CDRA_APP_SAFETY_MONITOR_H_
 
@@ -43,15 +43,15 @@ inline constexpr float kResidualSettleS = 0.5f;
 struct SafetyInputs {
   bool estop = false;
   bool heartbeat_lost = false;
-  bool drives_on = false;           // operation enabled or quick stop
+  bool drives_on = false;  // operation enabled or quick stop
   bool operation_enabled = false;
-  bool position_control = false;    // modes -1 and -2, past the take-up
-  bool taking_up = false;           // take_up.h: the cables may be slack
+  bool position_control = false;  // modes -1 and -2, past the take-up
+  bool taking_up = false;         // take_up.h: the cables may be slack
   const core::CableVector<float>* tension = nullptr;    // measured, N
   const core::CableVector<float>* following = nullptr;  // l - l_ref, mm
-  bool pose_known = false;          // the FK below ran
-  float fk_residual = 0.0f;         // mm; +inf if no pose fits
-  const core::JointVector<float>* joints = nullptr;     // measured
+  bool pose_known = false;                              // the FK below ran
+  float fk_residual = 0.0f;                          // mm; +inf if no pose fits
+  const core::JointVector<float>* joints = nullptr;  // measured
 };
 
 // What an EMCY carries besides its code (errors.yaml emcy_frame): the cable
@@ -73,11 +73,11 @@ class SafetyMonitor {
   FaultDetail Detail(Fault f) const;
 
  private:
-  void CheckTension(const core::CableVector<float>& t, bool low_armed,
-                    float dt, FaultSet* present);
+  void CheckTension(const core::CableVector<float>& t, bool low_armed, float dt,
+                    FaultSet* present);
   void CheckJoints(const core::JointVector<float>& q, FaultSet* present);
-  void CheckTakeUp(const core::CableVector<float>& t, bool taking_up,
-                   float dt, FaultSet* present);
+  void CheckTakeUp(const core::CableVector<float>& t, bool taking_up, float dt,
+                   FaultSet* present);
   void Record(Fault f, uint8_t item, float value);
 
   float low_n_ = 0.0f;

@@ -28,9 +28,9 @@ class Task {
 
 struct TaskStats {
   uint32_t runs = 0;
-  uint32_t overruns = 0;       // releases missed (no run in that period)
-  uint32_t max_late_us = 0;    // worst start delay after a release
-  uint32_t max_exec_us = 0;    // worst run time
+  uint32_t overruns = 0;     // releases missed (no run in that period)
+  uint32_t max_late_us = 0;  // worst start delay after a release
+  uint32_t max_exec_us = 0;  // worst run time
 };
 
 class Scheduler {

@@ -29,7 +29,7 @@ class SetpointGenerator {
   struct Limits {
     float max_cable_speed_mm_s = 300.0f;  // 0x2030 sub 4
     float max_joint_rate_rad_s = 1.0f;
-    float interpolation_s = 0.004f;       // 0x1006
+    float interpolation_s = 0.004f;  // 0x1006
   };
 
   SetpointGenerator() = default;
@@ -48,8 +48,7 @@ class SetpointGenerator {
   // is NaN or outside the joint limits (*joint says which: the EMCY 0xFF05
   // item), or if the module is not tension-closed there (§4.3.3): cables
   // cannot hold that pose, and the platform would collapse into another.
-  SetpointResult SetJointTarget(const core::JointVector<float>& q,
-                                int* joint);
+  SetpointResult SetJointTarget(const core::JointVector<float>& q, int* joint);
   // SetJointTarget's checks alone, changing nothing.
   SetpointResult CheckJointTarget(const core::JointVector<float>& q,
                                   int* joint) const;

@@ -47,8 +47,7 @@ class TakeUp {
   // (mm/s): true once the cables have been taut for kTakeUpHoldS (the
   // take-up is then over).
   bool Step(const core::CableVector<float>& tension,
-            const core::CableVector<float>& rate, float min_tension,
-            float dt);
+            const core::CableVector<float>& rate, float min_tension, float dt);
 
  private:
   bool active_ = false;

@@ -30,7 +30,7 @@ namespace cdra::canopen {
 
 class Node {
  public:
-  static constexpr size_t kMaxPdos = 8;  // per direction
+  static constexpr size_t kMaxPdos = 8;                   // per direction
   static constexpr uint32_t kDefaultSdoTimeoutMs = 1000;  // bus.yaml
 
   // `node_id` is 1..127. `listener` and `persistence` may be null (no

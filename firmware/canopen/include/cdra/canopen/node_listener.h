@@ -39,8 +39,8 @@ class NodeListener {
   // An SDO download to `entry` passed the dictionary's checks: return an
   // abort code to refuse it (e.g. 0x08000022 for configuration while
   // operation is enabled), kNone to let it be stored.
-  virtual SdoAbort OnSdoWrite(const OdEntry& /*entry*/,
-                              const uint8_t* /*data*/, size_t /*size*/) {
+  virtual SdoAbort OnSdoWrite(const OdEntry& /*entry*/, const uint8_t* /*data*/,
+                              size_t /*size*/) {
     return SdoAbort::kNone;
   }
   // An SDO download to `entry` was stored.

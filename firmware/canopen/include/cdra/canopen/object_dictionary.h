@@ -58,8 +58,7 @@ class ObjectDictionary {
   void Store(const OdEntry& entry, const uint8_t* data, size_t size);
 
   // The entry's default with the node id applied where relative.
-  void DefaultValue(const OdEntry& entry, uint8_t node_id,
-                    uint8_t* out) const;
+  void DefaultValue(const OdEntry& entry, uint8_t node_id, uint8_t* out) const;
   // Sets every entry of the area to its default.
   void LoadDefaults(OdArea area, uint8_t node_id);
 

@@ -25,8 +25,8 @@ struct OdEntry {
   uint16_t index;
   uint8_t subindex;
   DataType type;
-  uint8_t flags;   // OdFlag bits
-  uint16_t size;   // bytes; the capacity for strings
+  uint8_t flags;    // OdFlag bits
+  uint16_t size;    // bytes; the capacity for strings
   uint16_t offset;  // of the value in the storage struct; the default value
                     // sits at the same offset in the table's defaults
   // {low, high} in the entry's own type, when kOdHasLimits; else null.

@@ -40,8 +40,7 @@ class OdTransferHandler : public SdoTransferHandler {
                          size_t size) override;
   SdoAbort WriteData(const uint8_t* data, size_t size) override;
   SdoAbort EndDownload() override;
-  SdoAbort BeginUpload(uint16_t index, uint8_t subindex,
-                       size_t* size) override;
+  SdoAbort BeginUpload(uint16_t index, uint8_t subindex, size_t* size) override;
   size_t ReadData(uint8_t* data, size_t max) override;
   void Cancel() override;
 

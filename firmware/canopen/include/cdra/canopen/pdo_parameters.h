@@ -19,7 +19,7 @@ inline constexpr uint16_t kPdoRange = 0x200;  // 512 PDOs per direction
 
 inline constexpr uint8_t kPdoCobIdSub = 1;
 inline constexpr uint8_t kPdoTypeSub = 2;
-inline constexpr uint8_t kPdoInhibitSub = 3;  // 100 us units, TPDO
+inline constexpr uint8_t kPdoInhibitSub = 3;     // 100 us units, TPDO
 inline constexpr uint8_t kPdoEventTimerSub = 5;  // ms
 
 // Transmission types 0 (acyclic) and 1-240 (every n-th SYNC) are
@@ -37,8 +37,8 @@ constexpr bool PdoTypeSupported(uint8_t type) {
 struct PdoComm {
   uint32_t can_id;
   uint8_t type;
-  bool synchronous;   // transmission type 0-240
-  bool usable;        // COB-ID valid, 11-bit, transmission type supported
+  bool synchronous;     // transmission type 0-240
+  bool usable;          // COB-ID valid, 11-bit, transmission type supported
   uint64_t inhibit_us;  // sub 3 (TPDO), 100 us units
   uint64_t event_us;    // sub 5: the TPDO's period, the RPDO's deadline
 };

@@ -32,8 +32,7 @@ class Rpdo {
 
   // Reads the PDO's parameters from `od`; an invalid COB-ID or an
   // unresolvable mapping leaves it disabled.
-  void Configure(ObjectDictionary& od, uint16_t comm_index,
-                 uint16_t map_index);
+  void Configure(ObjectDictionary& od, uint16_t comm_index, uint16_t map_index);
   bool enabled() const { return enabled_; }
 
   Result OnFrame(const hal::CanFrame& frame, uint64_t now_us);
@@ -51,7 +50,7 @@ class Rpdo {
   bool synchronous_ = false;
   uint64_t deadline_us_ = 0;  // event timer; 0: none
   uint64_t last_us_ = 0;
-  bool watching_ = false;     // a frame was seen and the deadline not missed
+  bool watching_ = false;  // a frame was seen and the deadline not missed
   bool buffered_ = false;
   uint8_t buffer_[8] = {};
 };

@@ -19,8 +19,7 @@ class Tpdo {
  public:
   // Reads the PDO's parameters from `od`; an invalid COB-ID, an
   // unsupported type or an unresolvable mapping leaves it disabled.
-  void Configure(ObjectDictionary& od, uint16_t comm_index,
-                 uint16_t map_index);
+  void Configure(ObjectDictionary& od, uint16_t comm_index, uint16_t map_index);
   bool enabled() const { return enabled_; }
 
   // Entering operational: SYNC counting restarts, and an event-driven PDO

@@ -18,7 +18,7 @@ struct ArmFkResult {
   FkStatus status = FkStatus::kBadInput;  // the worst module's status
   RigidTransform<T> tool_pose;            // T_OF (3.35)
   Mat3<T> rotation[kModuleCount];         // R_OS, R_SE, R_EW
-  T residual = T(0);  // max over the modules' length residuals, mm
+  T residual = T(0);            // max over the modules' length residuals, mm
   bool tension_closed = false;  // every module tension-closed
 };
 
@@ -68,9 +68,8 @@ inline ArmFkResult<T> SolveArmFk(const ArmGeometry<T>& arm,
     out.residual = MaxOrNan(out.residual, m.residual);
     out.tension_closed = out.tension_closed && m.tension_closed;
   }
-  out.tool_pose =
-      ToolPose(arm, out.rotation[kShoulder], out.rotation[kElbow],
-               out.rotation[kWrist]);
+  out.tool_pose = ToolPose(arm, out.rotation[kShoulder], out.rotation[kElbow],
+                           out.rotation[kWrist]);
   return out;
 }
 

@@ -25,14 +25,18 @@ struct RigidTransform {
     return {R * o.R, p + R * o.p};
   }
   Vec3<T> operator*(const Vec3<T>& x) const { return p + R * x; }
-  RigidTransform Inverse() const { return {R.transpose(), -(R.transpose() * p)}; }
+  RigidTransform Inverse() const {
+    return {R.transpose(), -(R.transpose() * p)};
+  }
   Mat4<T> Matrix() const {
     Mat4<T> m = Mat4<T>::Identity();
     m.template topLeftCorner<3, 3>() = R;
     m.template topRightCorner<3, 1>() = p;
     return m;
   }
-  static RigidTransform Rotation(const Mat3<T>& r) { return {r, Vec3<T>::Zero()}; }
+  static RigidTransform Rotation(const Mat3<T>& r) {
+    return {r, Vec3<T>::Zero()};
+  }
 
   template <typename U>
   RigidTransform<U> Cast() const {

@@ -133,8 +133,7 @@ inline bool SolveElbow(const ArmGeometry<T>& arm, const T& sw2, T* alpha) {
   const Vec3<T> u = arm.mount[kElbow].R.transpose() * a;
   const T k1 = T(2) * (u.x() * c.x() + u.z() * c.z());
   const T k2 = T(2) * (u.x() * c.z() - u.z() * c.x());
-  const T k3 =
-      sw2 - a.squaredNorm() - c.squaredNorm() - T(2) * u.y() * c.y();
+  const T k3 = sw2 - a.squaredNorm() - c.squaredNorm() - T(2) * u.y() * c.y();
   const T r = hypot(k1, k2);
   const T tol = RelTol<T>() * (a.squaredNorm() + c.squaredNorm());
   if (!(Value(r) > Value(tol))) {  // the elbow cannot change |SW|
@@ -251,10 +250,10 @@ inline int BestFeasibleSample(const ArmGeometry<T>& arm, const IkFrame<T>& f,
 // points x, w, v, else golden-section steps) within the bracket [a, b].
 template <typename T>
 struct BrentState {
-  T a, b;      // bracket
-  T x, w, v;   // best, second best, previous second best
+  T a, b;     // bracket
+  T x, w, v;  // best, second best, previous second best
   T fx, fw, fv;
-  T d, e;      // last step and the one before
+  T d, e;  // last step and the one before
 };
 
 // The next point to evaluate, at least tol1 from x.
@@ -350,8 +349,8 @@ inline T WrapTwoPi(const T& x) {
 template <typename T>
 inline T OptimiseThetaOs2(const ArmGeometry<T>& arm, const IkFrame<T>& f,
                           int samples) {
-  const int n = samples < 1 ? 1 : (samples > kMaxIkSamples ? kMaxIkSamples
-                                                           : samples);
+  const int n =
+      samples < 1 ? 1 : (samples > kMaxIkSamples ? kMaxIkSamples : samples);
   T m[kMaxIkSamples];
   int best_any = 0;
   const int j = BestFeasibleSample(arm, f, n, m, &best_any);

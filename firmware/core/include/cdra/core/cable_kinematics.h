@@ -15,8 +15,8 @@ namespace cdra::core {
 // their lengths l_i and unit vectors l_i / |L_i|.
 template <typename T>
 struct CableState {
-  CablePoints<T> p;     // platform points in base axes, from the joint centre
-  CablePoints<T> L;     // cable vectors B_i -> P_i
+  CablePoints<T> p;  // platform points in base axes, from the joint centre
+  CablePoints<T> L;  // cable vectors B_i -> P_i
   CableVector<T> length;
   CablePoints<T> unit;  // unit cable vectors
 };
@@ -92,9 +92,8 @@ inline CableJacobian<T> JacobianRate(const ModuleGeometry<T>& g,
     const Vec3<T> b = g.base.col(i);
     const T l = s.length(i);
     const T l_dot = p.cross(s.unit.col(i)).dot(omega);
-    full.row(i) =
-        (-l_dot / (l * l) * b.cross(p) + b.cross(omega.cross(p)) / l)
-            .transpose();
+    full.row(i) = (-l_dot / (l * l) * b.cross(p) + b.cross(omega.cross(p)) / l)
+                      .transpose();
   }
   return RestrictToDof(g, full);
 }

@@ -27,8 +27,8 @@ namespace internal {
 template <typename T>
 using DofVector = Eigen::Matrix<T, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
 template <typename T>
-using DofMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic,
-                                Eigen::ColMajor, 3, 3>;
+using DofMatrix =
+    Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 3, 3>;
 
 // The step as an angular velocity in base axes (n = 1: about y). A fixed
 // size 3-vector also keeps GCC's -Warray-bounds quiet about Eigen's packet

@@ -42,10 +42,10 @@ template <typename T>
 struct ModuleFkResult {
   FkStatus status = FkStatus::kBadInput;
   Mat3<T> rotation = Mat3<T>::Identity();  // platform orientation R
-  T residual = T(0);  // max_i |l_i(R) - l_i| over all m cables, mm
+  T residual = T(0);            // max_i |l_i(R) - l_i| over all m cables, mm
   bool tension_closed = false;  // IsTensionClosed(A) at R (§4.3.3)
-  int candidates = 0;  // closed forms: real candidate poses examined
-  int iterations = 0;  // numeric path: iterations used
+  int candidates = 0;           // closed forms: real candidate poses examined
+  int iterations = 0;           // numeric path: iterations used
 };
 
 // A result that carries no pose: rotation and residual are NaN, so a caller

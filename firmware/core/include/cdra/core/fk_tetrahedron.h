@@ -184,9 +184,9 @@ inline ModuleFkResult<T> SolveTetrahedronFk(const ModuleGeometry<T>& g,
   for (int k = 0; k < plan.points; ++k) {
     const int a = plan.cable_a[k];
     const int b = plan.cable_b[k];
-    count[k] = Trilaterate<T>(g.base.col(a), g.base.col(b),
-                              g.platform.col(a).norm(), lengths(a),
-                              lengths(b), apex[k]);
+    count[k] =
+        Trilaterate<T>(g.base.col(a), g.base.col(b), g.platform.col(a).norm(),
+                       lengths(a), lengths(b), apex[k]);
   }
   CandidatePicker<T> picker(g, lengths);
   for (int u = 0; u < plan.points; ++u) {
@@ -196,8 +196,7 @@ inline ModuleFkResult<T> SolveTetrahedronFk(const ModuleGeometry<T>& g,
       if (!internal::NotParallel(pu, pv)) continue;
       for (int i = 0; i < count[u]; ++i) {
         for (int j = 0; j < count[v]; ++j) {
-          picker.Offer(
-              RotationFromTwoPoints(apex[u][i], apex[v][j], pu, pv));
+          picker.Offer(RotationFromTwoPoints(apex[u][i], apex[v][j], pu, pv));
         }
       }
     }

@@ -57,8 +57,7 @@ inline ExpCoefficients<T> ExpCoefficientsAt(const T& t) {
   using std::sin;
   using std::sqrt;
   if (Value(t) < Value(RelTol<T>())) {
-    return {T(1) - t / T(6), T(1) / T(2) - t / T(24),
-            T(1) / T(6) - t / T(120)};
+    return {T(1) - t / T(6), T(1) / T(2) - t / T(24), T(1) / T(6) - t / T(120)};
   }
   const T angle = sqrt(t);
   const T half = sin(angle / T(2)) / (angle / T(2));

@@ -22,8 +22,8 @@ using WrenchVector = JointVector<T>;
 // = 8 columns Eigen's blocked matrix paths would link malloc.
 template <typename T>
 inline CableJacobian<T> PseudoInverse(const StructureMatrix<T>& A) {
-  using Square = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic,
-                               Eigen::ColMajor, 3, 3>;
+  using Square =
+      Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 3, 3>;
   using Column = Eigen::Matrix<T, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
   const int n = static_cast<int>(A.rows());
   const Square aat = A.lazyProduct(A.transpose());

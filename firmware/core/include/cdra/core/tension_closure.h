@@ -13,8 +13,8 @@ namespace cdra::core {
 
 enum class ClosureVerdict {
   kClosed,
-  kTooFewCables,        // fewer than n + 1 useful columns (precheck 3)
-  kRankDeficient,       // rank(A) < n (4.4, precheck 3)
+  kTooFewCables,          // fewer than n + 1 useful columns (precheck 3)
+  kRankDeficient,         // rank(A) < n (4.4, precheck 3)
   kSupportingHyperplane,  // some w_i has no two signs (§4.3.3 step 3)
 };
 
@@ -27,7 +27,8 @@ inline const char* ToString(ClosureVerdict v) {
     case ClosureVerdict::kRankDeficient:
       return "structure matrix is rank deficient";
     case ClosureVerdict::kSupportingHyperplane:
-      return "a supporting hyperplane exists: some wrench needs a pushing cable";
+      return "a supporting hyperplane exists: some wrench needs a pushing "
+             "cable";
   }
   return "unknown";
 }

@@ -35,14 +35,13 @@ using CableVector =
 
 // One 3-vector per cable, as columns: 3 x m.
 template <typename T>
-using CablePoints = Eigen::Matrix<T, 3, Eigen::Dynamic, Eigen::ColMajor, 3,
-                                  kMaxCables>;
+using CablePoints =
+    Eigen::Matrix<T, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxCables>;
 
 // Joint coordinates of one module: alpha (n = 1) or (phi, theta, sigma)
 // (n = 3).
 template <typename T>
-using JointVector =
-    Eigen::Matrix<T, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
+using JointVector = Eigen::Matrix<T, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
 
 // Cable structure matrix A (4.1): n x m.
 template <typename T>
