@@ -36,7 +36,7 @@ from roboticstoolbox import ET, ETS
 from scipy.optimize import least_squares, linprog
 
 import cdra
-from cdra.arm_file import Transform
+from cdra_arm.arm_file import Transform
 
 FloatArray = np.ndarray
 

@@ -7,7 +7,7 @@ target_include_directories(cdra_core INTERFACE
 target_link_libraries(cdra_core INTERFACE Eigen3::Eigen)
 target_compile_definitions(cdra_core INTERFACE EIGEN_MPL2_ONLY)
 
-# The thesis prototype (host/cdra/data/prototype_arm.yaml) as C++.
+# The thesis prototype (arm/prototype_arm.yaml) as C++.
 include(${PROJECT_SOURCE_DIR}/cmake/cdra_arm_header.cmake)
 cdra_arm_header(${PROJECT_SOURCE_DIR})
 add_custom_target(cdra_generated DEPENDS ${CDRA_ARM_HEADER})

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generates a C++ header holding an arm file's geometry as ArmGeometry<T>.
 
-The arm file (host/cdra/data/prototype_arm.yaml by default) is the one
+The arm file (arm/prototype_arm.yaml by default) is the one
 declaration of the prototype's geometry; this turns it into
 `cdra::generated::<Name>Arm<T>()` for the C++ tests and the firmware.
 Usage: gen_arm_header.py ARM_FILE OUTPUT_HEADER FUNCTION_NAME
@@ -12,8 +12,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from arm_file_loader import load_arm_file_module
 from cpp_header import header_text, write_if_changed
+
+from cdra_arm import arm_file
 
 
 def lit(x: float) -> str:
@@ -48,7 +49,6 @@ def module_lines(index: int, m) -> list[str]:
 
 def main() -> int:
     arm_path, out_path, fn = sys.argv[1], Path(sys.argv[2]), sys.argv[3]
-    arm_file = load_arm_file_module()
     try:
         spec = arm_file.load(arm_path)
     except arm_file.ArmFileError as e:

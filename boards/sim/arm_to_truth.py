@@ -6,9 +6,9 @@ firmware keeps its nominal parameters. Usage:
 
     arm_to_truth.py [ARM_FILE] [-o OUT]
 
-ARM_FILE defaults to the thesis prototype (host/cdra/data/prototype_arm.yaml); the output goes to
-stdout unless -o is given. The arm file is read and validated by host/cdra/arm_file.py, loaded
-without the cdra package (tools/arm_file_loader.py).
+ARM_FILE defaults to the thesis prototype (arm/prototype_arm.yaml); the output goes to stdout unless
+-o is given. The arm file is read and validated by the arm package (cdra_arm, arm/), which needs
+no build of the host package.
 """
 
 from __future__ import annotations
@@ -17,9 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
-
-from arm_file_loader import load_arm_file_module
+from cdra_arm import arm_file
 
 FORMAT = "cdra-sim-truth/1"
 
@@ -39,7 +37,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("arm_file", nargs="?", help="arm file (default: the thesis prototype)")
     parser.add_argument("-o", "--output", help="truth file to write (default: stdout)")
     args = parser.parse_args(argv)
-    arm_file = load_arm_file_module()
     try:
         arm = arm_file.load(args.arm_file)
     except arm_file.ArmFileError as e:

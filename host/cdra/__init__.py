@@ -4,7 +4,7 @@ Everything is computed by the C++ core (firmware/core), bound as cdra._core;
 this package validates input and packs results. Units mm and rad.
 
     >>> import cdra
-    >>> arm = cdra.Arm.load()  # the thesis prototype (host/cdra/data/prototype_arm.yaml)
+    >>> arm = cdra.Arm.load()  # the thesis prototype (arm/prototype_arm.yaml, package cdra_arm)
     >>> sol = arm.ik("0.6155 -0.2282 0.7544 0 0.1970 0.9713 0.1330 0 -0.7631 0.0668 0.6428 572".split())
     >>> sol.feasible
     True
@@ -22,8 +22,8 @@ from cdra.arm import (
     UnreachablePoseError,
     tension_closed,
 )
-from cdra.arm_file import MODULE_NAMES, ArmFileError, ArmSpec
 from cdra.pose import PoseError, nearest_rotation, parse_pose_text, pose_matrix
+from cdra_arm.arm_file import MODULE_NAMES, ArmFileError, ArmSpec
 
 core = _core
 

@@ -19,9 +19,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from cdra import _core, arm_file
-from cdra.arm_file import MODULE_NAMES, ArmSpec
+from cdra import _core
 from cdra.pose import FloatArray, pose_matrix, pose_rows
+from cdra_arm import arm_file
+from cdra_arm.arm_file import MODULE_NAMES, ArmSpec
 
 JOINT_NAMES = {"spherical": ("phi", "theta", "sigma"), "revolute": ("alpha",)}
 DEFAULT_IK_SAMPLES = 72

@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 import cdra
-from cdra.arm_file import DEFAULT_ARM
+from cdra_arm.arm_file import DEFAULT_ARM
 
 _PROTOTYPE_DOC: dict[str, Any] = yaml.safe_load(Path(DEFAULT_ARM).read_text())
 

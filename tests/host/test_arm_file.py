@@ -13,8 +13,8 @@ import pytest
 import yaml
 
 import cdra
-from cdra import arm_file
-from cdra.arm_file import ArmFileError
+from cdra_arm import arm_file
+from cdra_arm.arm_file import ArmFileError
 from host_testing import pose_text, run_cli
 
 Doc = dict[str, Any]

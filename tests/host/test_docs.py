@@ -13,7 +13,7 @@ from typing import Any
 import pytest
 import yaml
 
-from cdra import arm_file
+from cdra_arm import arm_file
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 NUMBER = re.compile(r"([-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?)")

@@ -14,8 +14,9 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog
 
 import cdra
-from cdra import arm_file, core
+from cdra import core
 from cdra.arm import DEFAULT_IK_SAMPLES
+from cdra_arm import arm_file
 
 Array = npt.NDArray[np.float64]
 MARGIN = 1e-3  # draws closer than this to a verdict change are not tested

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Makes the checkout's virtual environment VENV from the interpreter BASE (the
 # python3 on PATH) and installs the Python side into it, never into BASE's own
-# site-packages: first the build requirements of the host extension (read from
-# host/pyproject.toml, [build-system]; an editable build rebuilds on import, so
-# they must stay installed), then the project's own packages, editable, with
-# the dev extra (tests, linters, peers of the benchmarks). Every third-party
+# site-packages: first the build requirements of the project's packages (read
+# from the [build-system] of their pyproject.toml; an editable build of the
+# host extension rebuilds on import, so they must stay installed), then the
+# packages themselves, editable, the host with the dev extra (tests, linters,
+# peers of the benchmarks): arm/ (cdra-arm), host/ (cdra). Every third-party
 # package comes from a declaration in a pyproject.toml: a dependency declared
 # nowhere is missing here, and fails the tests.
 # Idempotent: an existing environment of the same interpreter is kept, and pip
@@ -14,7 +15,7 @@ set -euo pipefail
 
 base=$1
 venv=$2
-cd "$(dirname "$0")/../.."  # the repository root: host/ is relative to it
+cd "$(dirname "$0")/../.."  # the repository root: arm/ and host/ are relative to it
 
 # The version BASE reports; an environment made from another one is made anew
 # (its compiled extension would not load).
@@ -29,10 +30,11 @@ fi
 python="$venv/bin/python"
 pip=("$python" -m pip install --quiet --disable-pip-version-check)
 build_requires=$("$python" -c 'import tomllib
-with open("host/pyproject.toml", "rb") as f:
-    print("\n".join(tomllib.load(f)["build-system"]["requires"]))')
+for package in ("arm", "host"):
+    with open(f"{package}/pyproject.toml", "rb") as f:
+        print("\n".join(tomllib.load(f)["build-system"]["requires"]))')
 mapfile -t build_requires <<<"$build_requires"
 echo "pip: ${build_requires[*]}"
 "${pip[@]}" "${build_requires[@]}"
-echo "pip: the host package (editable, dev extra)"
-"${pip[@]}" --no-build-isolation -e 'host[dev]'
+echo "pip: the arm and host packages (editable, the host with its dev extra)"
+"${pip[@]}" --no-build-isolation -e arm -e 'host[dev]'

@@ -12,7 +12,7 @@
 //                               relative to the joint centre; one line per
 //                               cable, in cable order)
 // boards/sim/arm_to_truth.py writes one from an arm file (docs: the loader
-// host/cdra/arm_file.py).
+// arm/arm_file.py).
 #ifndef CDRA_BOARDS_SIM_TRUTH_FILE_H_
 #define CDRA_BOARDS_SIM_TRUTH_FILE_H_
 
