@@ -48,8 +48,3 @@ target_compile_definitions(_core PRIVATE EIGEN_MPL2_ONLY)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 
 install(TARGETS _core LIBRARY DESTINATION cdra)
-
-# The bus declarations ship with the package (cdra.bus.protocol looks in
-# cdra/data/protocol first), so an installed wheel needs no checkout.
-install(FILES ../protocol/cdra.eds ../protocol/bus.yaml ../protocol/errors.yaml
-        DESTINATION cdra/data/protocol)

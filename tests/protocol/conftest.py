@@ -6,7 +6,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from protocol_testing import gen_dbc, od_model
+
+from cdra_protocol import gen_dbc, od_model
 
 
 @pytest.fixture(scope="session")

@@ -3,15 +3,9 @@
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 from typing import Any
 
-PROTOCOL_DIR = Path(__file__).resolve().parents[2] / "protocol"
-sys.path.insert(0, str(PROTOCOL_DIR / "tools"))
-
-import gen_dbc  # noqa: E402, F401  (re-exported to the tests)
-import od_model  # noqa: E402, F401
+from cdra_protocol.od_model import PROTOCOL_DIR
 
 VECTOR_DIR = PROTOCOL_DIR / "vectors"
 

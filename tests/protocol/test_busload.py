@@ -8,10 +8,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-import busload
-import od_model
 import pytest
 from protocol_testing import PROTOCOL_DIR
+
+from cdra_protocol import busload, od_model
 
 
 def worst_case_stuff_bits(n: int) -> int:
@@ -128,11 +128,11 @@ def test_emcy_without_inhibit_is_unbounded(tmp_path: Path) -> None:
 
 
 def test_cli_table_and_json() -> None:
-    tool = PROTOCOL_DIR / "tools" / "busload.py"
-    table = subprocess.run([sys.executable, str(tool)], capture_output=True, text=True, check=True).stdout
+    tool = [sys.executable, "-m", "cdra_protocol.busload"]
+    table = subprocess.run(tool, capture_output=True, text=True, check=True).stdout
     assert "39.23%" in table
     assert "within the 60% budget" in table
-    out = subprocess.run([sys.executable, str(tool), "--json"], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run([*tool, "--json"], capture_output=True, text=True, check=True).stdout
     doc = json.loads(out)
     assert doc["load"] == pytest.approx(0.392325)
     assert len(doc["streams"]) == 24

@@ -11,10 +11,10 @@ from typing import Any
 
 import canopen
 import cantools
-import gen_dbc
-import od_model
 import pytest
 from protocol_testing import PROTOCOL_DIR, FakeNetwork, load_vectors
+
+from cdra_protocol import gen_dbc, od_model
 
 VECTORS = [v for _, v in load_vectors()]
 ROLE = {1: "shoulder", 2: "elbow", 3: "wrist"}
@@ -164,5 +164,5 @@ def test_dbc_follows_the_eds(tmp_path: Path) -> None:
 
 def test_generator_cli(tmp_path: Path) -> None:
     out = tmp_path / "sub" / "cdra.dbc"
-    subprocess.run([sys.executable, str(PROTOCOL_DIR / "tools" / "gen_dbc.py"), "--out", str(out)], check=True)
+    subprocess.run([sys.executable, "-m", "cdra_protocol.gen_dbc", "--out", str(out)], check=True)
     assert "BO_ 641 shoulder_TPDO2: 8 shoulder" in out.read_text(encoding="utf-8")

@@ -5,10 +5,11 @@ from __future__ import annotations
 from typing import Any
 
 import canopen
-import od_model
 import pytest
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable, datatypes
 from protocol_testing import FakeNetwork
+
+from cdra_protocol import od_model
 
 U8, I8, U16, I16, U32, R32, VS = (
     datatypes.UNSIGNED8,

@@ -2,20 +2,19 @@
 
 from __future__ import annotations
 
-import busload
-import od_model
-import od_table
 from protocol_testing import PROTOCOL_DIR
+
+from cdra_protocol import busload, od_model, od_table
 
 README = (PROTOCOL_DIR / "README.md").read_text(encoding="utf-8")
 
 
 def test_object_table_is_current() -> None:
-    assert od_table.table(od_model.load_od(1)) in README, "rerun protocol/tools/od_table.py into README.md"
+    assert od_table.table(od_model.load_od(1)) in README, "rerun python -m cdra_protocol.od_table into README.md"
 
 
 def test_budget_table_is_current() -> None:
-    assert busload.table(busload.compute()) in README, "rerun protocol/tools/busload.py into README.md"
+    assert busload.table(busload.compute()) in README, "rerun python -m cdra_protocol.busload into README.md"
 
 
 def test_every_object_is_documented() -> None:

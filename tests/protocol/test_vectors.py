@@ -14,14 +14,14 @@ import struct
 from typing import Any
 
 import canopen
-import make_vectors
-import od_model
 import pytest
 from canopen.emcy import EmcyConsumer
 from canopen.nmt import NMT_COMMANDS, NMT_STATES
 from canopen.objectdictionary import ODVariable, datatypes
 from canopen.sdo import SdoAbortedError, SdoClient
 from protocol_testing import VECTOR_DIR, FakeNetwork, load_vectors
+
+from cdra_protocol import make_vectors, od_model
 
 VECTORS = load_vectors()
 H2N, N2H = "host->node", "node->host"
@@ -69,7 +69,9 @@ def test_committed_vectors_are_the_generated_ones() -> None:
     rendered = make_vectors.render()
     assert {p.name for p in VECTOR_DIR.glob("*.jsonl")} == set(rendered)
     for name, text in rendered.items():
-        assert (VECTOR_DIR / name).read_text(encoding="utf-8") == text, f"{name}: run protocol/tools/make_vectors.py"
+        assert (VECTOR_DIR / name).read_text(encoding="utf-8") == text, (
+            f"{name}: run python -m cdra_protocol.make_vectors"
+        )
 
 
 def test_names_unique() -> None:

@@ -5,9 +5,10 @@
 # from the [build-system] of their pyproject.toml; an editable build of the
 # host extension rebuilds on import, so they must stay installed), then the
 # packages themselves, editable, the host with the dev extra (tests, linters,
-# peers of the benchmarks): arm/ (cdra-arm), host/ (cdra). Every third-party
-# package comes from a declaration in a pyproject.toml: a dependency declared
-# nowhere is missing here, and fails the tests.
+# peers of the benchmarks): arm/ (cdra-arm), protocol/ (cdra-protocol),
+# host/ (cdra). Every third-party package comes from a declaration in a
+# pyproject.toml: a dependency declared nowhere is missing here, and fails the
+# tests.
 # Idempotent: an existing environment of the same interpreter is kept, and pip
 # skips what is already satisfied.
 # Usage: tools/setup/python-install.sh BASE VENV
@@ -15,7 +16,7 @@ set -euo pipefail
 
 base=$1
 venv=$2
-cd "$(dirname "$0")/../.."  # the repository root: arm/ and host/ are relative to it
+cd "$(dirname "$0")/../.."  # the repository root: arm/, protocol/, host/ are relative to it
 
 # The version BASE reports; an environment made from another one is made anew
 # (its compiled extension would not load).
@@ -30,11 +31,11 @@ fi
 python="$venv/bin/python"
 pip=("$python" -m pip install --quiet --disable-pip-version-check)
 build_requires=$("$python" -c 'import tomllib
-for package in ("arm", "host"):
+for package in ("arm", "protocol", "host"):
     with open(f"{package}/pyproject.toml", "rb") as f:
         print("\n".join(tomllib.load(f)["build-system"]["requires"]))')
 mapfile -t build_requires <<<"$build_requires"
 echo "pip: ${build_requires[*]}"
 "${pip[@]}" "${build_requires[@]}"
-echo "pip: the arm and host packages (editable, the host with its dev extra)"
-"${pip[@]}" --no-build-isolation -e arm -e 'host[dev]'
+echo "pip: the arm, protocol and host packages (editable, the host with its dev extra)"
+"${pip[@]}" --no-build-isolation -e arm -e protocol -e 'host[dev]'

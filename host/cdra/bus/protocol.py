@@ -1,65 +1,33 @@
-"""The cdra bus declarations, read from protocol/: the EDS, bus.yaml and errors.yaml.
+"""The cdra bus declarations as the host needs them: the EDS, bus.yaml and errors.yaml.
 
-Nothing here retypes a COB-ID, a period or an error code: the host node id and the
-consumer time come from the EDS (0x1016 sub 1), the SYNC period from 0x1006, the host
-heartbeat period and the default node ids from bus.yaml, the EMCY and SDO abort codes
-from errors.yaml.
-
-Where the files are: `$CDRA_PROTOCOL_DIR` if set; else `cdra/data/protocol/` inside the
-installed package (where a wheel would ship them as package data); else `protocol/` of
-the repository checkout this package runs from.
+They are the protocol package's (cdra_protocol: protocol/ in a checkout, its package data
+when installed), read through its reader `od_model`. Nothing here retypes a COB-ID, a period
+or an error code: the host node id and the consumer time come from the EDS (consumer
+heartbeat time), the SYNC COB-ID and period from the EDS, the host heartbeat period and the
+default node ids from bus.yaml, the EMCY and SDO abort codes from errors.yaml.
 """
 
 from __future__ import annotations
 
 import functools
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import canopen
-import yaml
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable
 
-ENV_PROTOCOL_DIR = "CDRA_PROTOCOL_DIR"
-_FILES = ("cdra.eds", "bus.yaml", "errors.yaml")
-
-
-def _candidates() -> list[Path]:
-    here = Path(__file__).resolve()
-    out = []
-    if os.environ.get(ENV_PROTOCOL_DIR):
-        out.append(Path(os.environ[ENV_PROTOCOL_DIR]))
-    out.append(here.parents[1] / "data" / "protocol")  # package data (a wheel)
-    out.append(here.parents[3] / "protocol")  # the repository: host/cdra/bus -> protocol
-    return out
-
-
-@functools.cache
-def protocol_dir() -> Path:
-    """The folder holding cdra.eds, bus.yaml and errors.yaml."""
-    tried = _candidates()
-    for folder in tried:
-        if all((folder / f).is_file() for f in _FILES):
-            return folder
-    where = ", ".join(str(p) for p in tried)
-    raise FileNotFoundError(f"cdra protocol files ({', '.join(_FILES)}) not found in {where}; set ${ENV_PROTOCOL_DIR}")
+from cdra_protocol import od_model
 
 
 def eds_path() -> Path:
-    return protocol_dir() / "cdra.eds"
-
-
-def _load_yaml(name: str) -> Any:
-    with (protocol_dir() / name).open(encoding="utf-8") as f:
-        return yaml.safe_load(f)
+    return od_model.EDS_PATH
 
 
 @functools.cache
 def object_dictionary(node_id: int) -> canopen.ObjectDictionary:
     """The EDS with $NODEID resolved for this node (parsed once per node id)."""
-    return canopen.import_od(str(eds_path()), node_id)
+    return od_model.load_od(node_id)
 
 
 def variables(od: canopen.ObjectDictionary) -> list[ODVariable]:
@@ -137,10 +105,9 @@ def _emcy(doc: dict[str, Any]) -> dict[int, EmcyCode]:
 
 @functools.cache
 def settings() -> BusSettings:
-    bus = _load_yaml("bus.yaml")
-    errors = _load_yaml("errors.yaml")
+    bus = od_model.load_bus()
+    errors = od_model.load_errors()
     od = object_dictionary(1)
-    consumer = od[0x1016][1].default
     aborts = {
         int(a["code"]): SdoAbortCode(int(a["code"]), a["name"], " ".join(a["when"].split()))
         for a in errors["sdo_abort"]
@@ -148,12 +115,12 @@ def settings() -> BusSettings:
     return BusSettings(
         bitrate=int(bus["bitrate"]),
         node_ids={str(k): int(v) for k, v in bus["nodes"].items()},
-        host_id=(consumer >> 16) & 0x7F,
+        host_id=od_model.host_node_id(od),
         host_heartbeat_period_s=bus["host"]["heartbeat_period_ms"] / 1000.0,
-        consumer_time_s=(consumer & 0xFFFF) / 1000.0,
-        sync_cob_id=od[0x1005].default & 0x7FF,
-        sync_period_s=od[0x1006].default / 1e6,
-        producer_heartbeat_s=od[0x1017].default / 1000.0,
+        consumer_time_s=od_model.consumer_time_ms(od) / 1000.0,
+        sync_cob_id=od["COB-ID SYNC"].default & 0x7FF,
+        sync_period_s=od["Communication cycle period"].default / 1e6,
+        producer_heartbeat_s=od["Producer heartbeat time"].default / 1000.0,
         sdo_server_timeout_s=bus["sdo_server_timeout_ms"] / 1000.0,
         emcy=_emcy(errors),
         sdo_aborts=aborts,

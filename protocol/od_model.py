@@ -17,7 +17,7 @@ import canopen
 import yaml
 from canopen.objectdictionary import ODVariable, datatypes
 
-PROTOCOL_DIR = Path(__file__).resolve().parent.parent
+PROTOCOL_DIR = Path(__file__).resolve().parent  # the package's folder: protocol/ (or its wheel's)
 EDS_PATH = PROTOCOL_DIR / "cdra.eds"
 BUS_PATH = PROTOCOL_DIR / "bus.yaml"
 ERRORS_PATH = PROTOCOL_DIR / "errors.yaml"

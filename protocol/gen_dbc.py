@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Generate the DBC of the cdra bus from cdra.eds, bus.yaml and errors.yaml.
 
 One message per PDO of every node (named <module>_<RPDOn|TPDOn>, one signal per mapped
@@ -8,7 +7,7 @@ heartbeat (the host's included), so that `python -m cantools decode cdra.dbc` re
 candump log of the bus. SDO frames are not described: their layout depends on the
 command byte of the transfer, which a DBC cannot follow.
 
-Usage: gen_dbc.py [--eds FILE] [--bus FILE] [--errors FILE] --out FILE.dbc
+Usage: python -m cdra_protocol.gen_dbc [--eds FILE] [--bus FILE] [--errors FILE] --out FILE.dbc
 """
 
 from __future__ import annotations
@@ -19,9 +18,10 @@ from collections import OrderedDict
 from pathlib import Path
 
 import cantools
-import od_model
 from cantools.database.can import Database, Message, Node, Signal
 from cantools.database.conversion import BaseConversion
+
+from cdra_protocol import od_model
 
 HOST = "host"
 NMT_COMMANDS = OrderedDict(

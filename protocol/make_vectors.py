@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Write the frame test vectors protocol/vectors/*.jsonl.
 
 The frames are packed here from CiA 301 / CiA 402 first principles (struct, explicit
@@ -18,7 +17,7 @@ One JSON object per line:
   meaning  what the exchange means, in the names of the EDS and errors.yaml; "silent_ms"
            means the node sends nothing further for that long.
 
-Usage: make_vectors.py [--out DIR]   (default protocol/vectors)
+Usage: python -m cdra_protocol.make_vectors [--out DIR]   (default protocol/vectors)
 """
 
 from __future__ import annotations
@@ -31,7 +30,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-OUT_DIR = Path(__file__).resolve().parent.parent / "vectors"
+OUT_DIR = Path(__file__).resolve().parent / "vectors"
 
 H2N, N2H = "host->node", "node->host"
 HOST_ID = 0x7F

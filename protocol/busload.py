@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Worst-case bus load of the cdra bus, computed from cdra.eds and bus.yaml.
 
 Every stream is counted at the highest rate its parameters allow, each frame with
@@ -13,7 +12,7 @@ worst-case bit stuffing (od_model.frame_bits):
 A stream whose rate nothing bounds (an event-driven PDO without inhibit time, an EMCY
 without inhibit time, an event-driven RPDO) is an error, not a guess.
 
-Usage: busload.py [--eds FILE] [--bus FILE] [--json]
+Usage: python -m cdra_protocol.busload [--eds FILE] [--bus FILE] [--json]
 Exit status: 0 within budget.limit, 1 over it, 2 a stream is unbounded.
 """
 
@@ -25,7 +24,7 @@ import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-import od_model
+from cdra_protocol import od_model
 
 
 class UnboundedRateError(ValueError):

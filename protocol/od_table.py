@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """Print the object list of cdra.eds as the Markdown table of protocol/README.md.
 
 The README's table is this script's output (a test checks it), so the documentation
 cannot drift from the dictionary.
 
-Usage: od_table.py [--eds FILE]
+Usage: python -m cdra_protocol.od_table [--eds FILE]
 """
 
 from __future__ import annotations
@@ -14,8 +13,9 @@ import sys
 from pathlib import Path
 
 import canopen
-import od_model
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable
+
+from cdra_protocol import od_model
 
 TYPE_NAMES = {
     0x01: "BOOLEAN",
