@@ -6,78 +6,41 @@ parameter storage in the runtime directory, and waits until every one has booted
 boot-up or heartbeat on the bus). `down` stops them (SIGTERM, then SIGKILL). While they
 run, `cdra.bus.connect()` without arguments finds their bus (config layer 4).
 
-Runtime directory (the same as cdra-sim's own default, so storage files are shared):
-$CDRA_SIM_DIR, else $XDG_RUNTIME_DIR/cdra-sim, else /tmp/cdra-sim-UID.
-The executable: $CDRA_SIM, else `cdra-sim` on PATH, else the repository's build tree.
+The runtime directory and the state file there are the bus layer's (cdra.bus.sim_state),
+which reads them to find the sim's bus: the bus never imports this module. The executable:
+$CDRA_SIM, else `cdra-sim` on PATH, else the repository's build tree.
 """
 
 from __future__ import annotations
 
 import contextlib
-import json
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import time
-from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
 
 from cdra.bus import config as bus_config
 from cdra.bus import protocol
 from cdra.bus.errors import BusError, RuntimeFault
+from cdra.bus.sim_state import (
+    ENV_DIR,
+    STATE_NAME,
+    SimNode,
+    SimState,
+    read_state,
+    runtime_dir,
+    write_state,
+)
+from cdra.bus.udp_guard import check_udp_stays_local
 
 ENV_EXE = "CDRA_SIM"
-ENV_DIR = "CDRA_SIM_DIR"
-ENV_ALLOW_LAN = "CDRA_UDP_ALLOW_LAN"
-STATE_NAME = "sim.json"
 SIM_INTERFACES = ("udp_multicast", "socketcan")
-UDP_PORT = 43113
 
 
 class SimError(BusError):
     """The simulated arm could not be started or stopped as asked."""
-
-
-@dataclass
-class SimNode:
-    node: int
-    module: str
-    pid: int
-    log: str
-    storage: str
-
-    @property
-    def alive(self) -> bool:
-        return _is_sim_process(self.pid)
-
-
-@dataclass
-class SimState:
-    interface: str
-    channel: str
-    clock: str  # "x1" (real time), "x0.1", or "fast"
-    runtime_dir: str
-    nodes: list[SimNode] = field(default_factory=list)
-    started: float = 0.0
-
-    def to_json(self) -> dict[str, Any]:
-        doc = asdict(self)
-        for n, node in zip(doc["nodes"], self.nodes, strict=True):
-            n["alive"] = node.alive
-        return doc
-
-
-def runtime_dir(env: Mapping[str, str] | None = None) -> Path:
-    env = os.environ if env is None else env
-    if env.get(ENV_DIR):
-        return Path(env[ENV_DIR])
-    if env.get("XDG_RUNTIME_DIR"):
-        return Path(env["XDG_RUNTIME_DIR"]) / "cdra-sim"
-    return Path(f"/tmp/cdra-sim-{os.getuid()}")
 
 
 def find_executable() -> Path:
@@ -96,87 +59,6 @@ def find_executable() -> Path:
         raise SimError(f"cdra-sim not found: build it (make build), put it on PATH, or set ${ENV_EXE}")
     preferred = repo / "build" / "boards" / "sim" / "cdra-sim"
     return preferred if preferred in built else max(built, key=lambda p: p.stat().st_mtime)
-
-
-def _is_sim_process(pid: int) -> bool:
-    """Whether pid is a live (not zombie) cdra-sim process."""
-    with contextlib.suppress(ChildProcessError, OSError):
-        if os.waitpid(pid, os.WNOHANG)[0] == pid:
-            return False  # our own child, now reaped
-    proc = Path(f"/proc/{pid}")
-    if proc.exists():
-        try:
-            stat = (proc / "stat").read_text()
-            cmdline = (proc / "cmdline").read_bytes()
-        except OSError:
-            return False
-        # An empty command line: the process is inside execve (its new arguments not set up yet).
-        return stat.rpartition(")")[2].split()[0] != "Z" and (not cmdline or b"cdra-sim" in cmdline)
-    try:
-        os.kill(pid, 0)
-    except OSError:
-        return False
-    return True
-
-
-def read_state(folder: Path | None = None) -> SimState | None:
-    path = (folder or runtime_dir()) / STATE_NAME
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-        nodes = [SimNode(**{k: n[k] for k in ("node", "module", "pid", "log", "storage")}) for n in doc["nodes"]]
-        return SimState(doc["interface"], doc["channel"], doc["clock"], doc["runtime_dir"], nodes, doc["started"])
-    except (OSError, ValueError, KeyError, TypeError):
-        return None
-
-
-def running_bus_layer() -> dict[str, Any] | None:
-    """The bus of a running `cdra sim up` (config layer 4), or None."""
-    state = read_state()
-    if state is None or not any(n.alive for n in state.nodes):
-        return None
-    return {"interface": state.interface, "channel": state.channel}
-
-
-def udp_route_source(group: str, port: int = UDP_PORT) -> str | None:
-    """The local address datagrams to the group leave from (None: no route). Sends nothing."""
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        try:
-            s.connect((group, port))
-        except OSError:
-            return None
-        return s.getsockname()[0]
-
-
-def check_udp_stays_local(config: bus_config.BusConfig, allow_lan: bool = False) -> None:
-    """Refuses a udp_multicast bus whose datagrams would leave by a real network interface.
-
-    On the machines of this project that bus may only run where its route is loopback (a
-    private network namespace: docs/bus.md); `allow_lan` (or $CDRA_UDP_ALLOW_LAN=1) lets
-    it onto the local network segment (TTL 1), as python-can itself would.
-    """
-    if config.interface != "udp_multicast" or allow_lan or os.environ.get(ENV_ALLOW_LAN) == "1":
-        return
-    group = config.channel or bus_config.UDP_MULTICAST_GROUP
-    port = int(config.options.get("port", UDP_PORT))
-    source = udp_route_source(group, port)
-    if source is None:
-        raise SimError(f"udp_multicast: no route to {group} (add one: ip route add 224.0.0.0/4 dev lo)")
-    if source.startswith("127.") or only_loopback_interfaces():
-        return
-    raise SimError(
-        f"udp_multicast to {group} would leave by the network interface of {source}, not loopback; "
-        f"run in a network namespace whose only interface is loopback (docs/bus.md), or pass "
-        f"--allow-lan (${ENV_ALLOW_LAN}=1) to use the local network"
-    )
-
-
-def only_loopback_interfaces() -> bool:
-    """Whether this network namespace has no interface but loopback (nothing can leave it)."""
-    try:
-        names = [name for _, name in socket.if_nameindex()]
-    except OSError:
-        return False
-    return bool(names) and all(name == "lo" for name in names)
 
 
 def _clock_args(clock_scale: float | None) -> tuple[list[str], str]:
@@ -252,7 +134,7 @@ def up(
                 )
             (folder / f"node-{node_id}.pid").write_text(f"{proc.pid}\n")
             state.nodes.append(SimNode(node_id, module, proc.pid, str(log), str(storage)))
-        _write_state(folder, state)
+        write_state(folder, state)
         scale = clock_scale if clock_scale else 1.0
         listener.wait({n.node for n in state.nodes}, state, timeout / min(scale, 1.0))
     except BaseException:
@@ -261,12 +143,6 @@ def up(
     finally:
         listener.close()
     return state
-
-
-def _write_state(folder: Path, state: SimState) -> None:
-    tmp = folder / (STATE_NAME + ".tmp")
-    tmp.write_text(json.dumps(asdict(state), indent=1) + "\n", encoding="utf-8")
-    tmp.replace(folder / STATE_NAME)
 
 
 class _BootListener:

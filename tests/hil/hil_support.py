@@ -27,7 +27,7 @@ from typing import Any
 import can
 
 import cdra.bus
-from cdra import sim
+from cdra.bus import sim_state
 from cdra.bus.drive import DriveState
 
 REPO = Path(__file__).resolve().parents[2]
@@ -294,7 +294,7 @@ class Sims:
             time.sleep(0.02)
 
     def alive(self) -> dict[int, bool]:
-        return {n["node"]: sim._is_sim_process(n["pid"]) for n in self.state["nodes"]}
+        return {n["node"]: sim_state.is_sim_process(n["pid"]) for n in self.state["nodes"]}
 
     def power_cycle(self, node: int, arm: cdra.bus.ArmBus) -> None:
         """Stops one sim and starts it again with the same command line: a power cycle of that
@@ -302,10 +302,10 @@ class Sims:
         entry = next(n for n in self.state["nodes"] if n["node"] == node)
         pid = entry["pid"]
         args = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[:-1]
-        assert sim._is_sim_process(pid), f"node {node}'s sim died (pid {pid})"
+        assert sim_state.is_sim_process(pid), f"node {node}'s sim died (pid {pid})"
         os.kill(pid, signal.SIGTERM)
         end = time.monotonic() + 5.0
-        while sim._is_sim_process(pid) and time.monotonic() < end:
+        while sim_state.is_sim_process(pid) and time.monotonic() < end:
             time.sleep(0.01)
         rec = arm.heartbeats.get(node)
         boot_ups = rec.boot_ups if rec else 0
@@ -316,15 +316,15 @@ class Sims:
                 stdout=log,
                 stderr=subprocess.STDOUT,
                 start_new_session=True,
-                env={**os.environ, sim.ENV_DIR: str(self.folder)},
+                env={**os.environ, sim_state.ENV_DIR: str(self.folder)},
             )
         entry["pid"] = proc.pid
         (self.folder / f"node-{node}.pid").write_text(f"{proc.pid}\n")
-        doc = json.loads((self.folder / sim.STATE_NAME).read_text())
+        doc = json.loads((self.folder / sim_state.STATE_NAME).read_text())
         for n in doc["nodes"]:
             if n["node"] == node:
                 n["pid"] = proc.pid
-        (self.folder / sim.STATE_NAME).write_text(json.dumps(doc, indent=1) + "\n")
+        (self.folder / sim_state.STATE_NAME).write_text(json.dumps(doc, indent=1) + "\n")
         timeout = self.transport.wall(2.0) + 5.0
         assert arm.heartbeats.wait_for_bootup(node, boot_ups, timeout), f"node {node}: no boot-up after restart"
         assert arm.heartbeats.wait_for_state(node, {0x7F}, timeout)

@@ -8,8 +8,7 @@ from pathlib import Path
 import pytest
 from hil_support import cdra_cli, one_error_line
 
-from cdra import sim
-from cdra.bus import config, params, protocol
+from cdra.bus import config, params, protocol, udp_guard
 from cdra.bus.errors import ParameterError, SdoAbort
 
 
@@ -105,11 +104,11 @@ def test_params_list_needs_no_bus() -> None:
 
 def test_udp_multicast_must_stay_on_loopback(monkeypatch: pytest.MonkeyPatch) -> None:
     c = config.BusConfig("udp_multicast", config.UDP_MULTICAST_GROUP, 1000000)
-    monkeypatch.delenv(sim.ENV_ALLOW_LAN, raising=False)
-    monkeypatch.setattr(sim, "udp_route_source", lambda group, port=43113: "192.0.2.7")
-    monkeypatch.setattr(sim, "only_loopback_interfaces", lambda: False)
-    with pytest.raises(sim.SimError, match=r"would leave by the network interface of 192\.0\.2\.7"):
-        sim.check_udp_stays_local(c)
-    sim.check_udp_stays_local(c, allow_lan=True)
-    monkeypatch.setattr(sim, "udp_route_source", lambda group, port=43113: "127.0.0.1")
-    sim.check_udp_stays_local(c)
+    monkeypatch.delenv(udp_guard.ENV_ALLOW_LAN, raising=False)
+    monkeypatch.setattr(udp_guard, "udp_route_source", lambda group, port=43113: "192.0.2.7")
+    monkeypatch.setattr(udp_guard, "only_loopback_interfaces", lambda: False)
+    with pytest.raises(config.ConfigError, match=r"would leave by the network interface of 192\.0\.2\.7"):
+        udp_guard.check_udp_stays_local(c)
+    udp_guard.check_udp_stays_local(c, allow_lan=True)
+    monkeypatch.setattr(udp_guard, "udp_route_source", lambda group, port=43113: "127.0.0.1")
+    udp_guard.check_udp_stays_local(c)

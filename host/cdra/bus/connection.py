@@ -23,6 +23,8 @@ from cdra.bus.network import (
     open_network,
 )
 from cdra.bus.node import ModuleNode
+from cdra.bus.sim_state import running_bus_layer
+from cdra.bus.udp_guard import check_udp_stays_local
 
 DEFAULT_SDO_TIMEOUT_S = 0.5
 DEFAULT_STATE_TIMEOUT_S = 2.0
@@ -172,13 +174,11 @@ def connect(
     the environment, the config file, a running `cdra sim up`, the default). `options`
     are passed on to can.Bus (e.g. receive_own_messages, tty_baudrate). `bus`: a python-can
     bus to use instead of opening one. A udp_multicast bus whose route is not loopback is
-    refused unless allow_lan (`cdra.sim.check_udp_stays_local`).
+    refused unless allow_lan (`cdra.bus.udp_guard`).
     """
-    from cdra import sim  # the bus of a running simulated arm (layer 4)
-
-    config = resolve(interface, channel, bitrate, config_file, sim_layer=sim.running_bus_layer())
+    config = resolve(interface, channel, bitrate, config_file, sim_layer=running_bus_layer())
     if options:
         config = dataclasses.replace(config, options={**config.options, **options})
     if bus is None:
-        sim.check_udp_stays_local(config, allow_lan)
+        check_udp_stays_local(config, allow_lan)
     return ArmBus(config, heartbeat=heartbeat, sdo_timeout=sdo_timeout, state_timeout=state_timeout, bus=bus)

@@ -6,17 +6,15 @@ import math
 import threading
 import time
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
+import canopen
 from canopen.objectdictionary import ODVariable
 
 from cdra.bus import drive, params, protocol
 from cdra.bus.drive import DriveState
 from cdra.bus.errors import NoSuchNodeError, ParameterError, RuntimeFault
-from cdra.bus.network import NMT_COMMANDS, NMT_STATES, sdo_errors
-
-if TYPE_CHECKING:
-    from cdra.bus.connection import ArmBus
+from cdra.bus.network import NMT_COMMANDS, NMT_STATES, HeartbeatMonitor, sdo_errors
 
 ROLES = {0: "unconfigured", 1: "shoulder", 2: "elbow", 3: "wrist"}
 JOINT_TYPES = {0: "unconfigured", 1: "revolute", 3: "spherical"}
@@ -98,10 +96,20 @@ class Telemetry:
         }
 
 
+class NodeHost(Protocol):
+    """What a node uses of the host's connection (an ArmBus), declared here so that this
+    module need not import the connection, which makes the nodes."""
+
+    network: canopen.Network
+    heartbeats: HeartbeatMonitor
+    sdo_timeout: float
+    state_timeout: float
+
+
 class ModuleNode:
     """A module controller: `arm.node(1)`. Values are physical (mm, rad, N) unless `raw`."""
 
-    def __init__(self, arm: ArmBus, node_id: int) -> None:
+    def __init__(self, arm: NodeHost, node_id: int) -> None:
         self.arm = arm
         self.id = node_id
         self.od = protocol.object_dictionary(node_id)
