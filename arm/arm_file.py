@@ -14,9 +14,9 @@ from typing import Any
 
 import yaml
 
+from cdra_arm.roster import JOINT_OF_MODULE, MODULE_NAMES
+
 FORMAT = "cdra-arm/1"
-MODULE_NAMES = ("shoulder", "elbow", "wrist")
-JOINT_OF_MODULE = {"shoulder": "spherical", "elbow": "revolute", "wrist": "spherical"}
 DOF = {"spherical": 3, "revolute": 1}
 MAX_CABLES = 8  # cdra::core::kMaxCables
 COINCIDENT_MM = 1e-6

@@ -5,11 +5,8 @@ format: cdra-bus/1
 
 bitrate: 1000000            # classic CAN, 11-bit identifiers
 
-# Default node id of each module controller (one firmware image; the role follows the id).
-nodes:
-  shoulder: 1
-  elbow: 2
-  wrist: 3
+# The default node id of each module controller (one firmware image; the role follows the
+# id) is the module roster's: arm/roster.yaml.
 
 host:
   # The host's own heartbeat (COB-ID 0x700 + the host node id of 0x1016 sub 1). It must be

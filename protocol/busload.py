@@ -24,6 +24,7 @@ import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from cdra_arm.roster import NODE_IDS
 from cdra_protocol import od_model
 
 
@@ -110,7 +111,7 @@ def compute(eds: Path = od_model.EDS_PATH, bus_path: Path = od_model.BUS_PATH) -
     streams: list[Stream] = []
     sync_rates = set()
     host_ids = set()
-    for name, node_id in bus["nodes"].items():
+    for name, node_id in NODE_IDS.items():
         od = od_model.load_od(node_id, eds)
         sync_rates.add(sync_rate_hz(od))
         host_ids.add(od_model.host_node_id(od))
@@ -118,7 +119,7 @@ def compute(eds: Path = od_model.EDS_PATH, bus_path: Path = od_model.BUS_PATH) -
     if len(sync_rates) != 1 or len(host_ids) != 1:
         raise ValueError("the nodes disagree on the SYNC period or the host node id")
     sync_hz = sync_rates.pop()
-    sync_cob = od_model.default(od_model.load_od(next(iter(bus["nodes"].values())), eds), 0x1005) & 0x7FF
+    sync_cob = od_model.default(od_model.load_od(next(iter(NODE_IDS.values())), eds), 0x1005) & 0x7FF
     if sync_hz:
         streams.insert(0, Stream("host SYNC", sync_cob, 0, sync_hz))
     host_hb_ms = bus["host"]["heartbeat_period_ms"]

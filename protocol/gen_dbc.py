@@ -1,13 +1,13 @@
-"""Generate the DBC of the cdra bus from cdra.eds, bus.yaml and errors.yaml.
+"""Generate the DBC of the cdra bus from cdra.eds, errors.yaml and the module roster.
 
-One message per PDO of every node (named <module>_<RPDOn|TPDOn>, one signal per mapped
+One message per PDO of every module's node (arm/roster.yaml; named <module>_<RPDOn|TPDOn>, one signal per mapped
 object, with the EDS's Factor and Unit), plus the NMT command, SYNC, every EMCY (the
 error code multiplexes its value, REAL32 or UNSIGNED32 as errors.yaml declares) and every
 heartbeat (the host's included), so that `python -m cantools decode cdra.dbc` reads a
 candump log of the bus. SDO frames are not described: their layout depends on the
 command byte of the transfer, which a DBC cannot follow.
 
-Usage: python -m cdra_protocol.gen_dbc [--eds FILE] [--bus FILE] [--errors FILE] --out FILE.dbc
+Usage: python -m cdra_protocol.gen_dbc [--eds FILE] [--errors FILE] --out FILE.dbc
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ import cantools
 from cantools.database.can import Database, Message, Node, Signal
 from cantools.database.conversion import BaseConversion
 
+from cdra_arm.roster import NODE_IDS
 from cdra_protocol import od_model
 
 HOST = "host"
@@ -118,10 +119,7 @@ def _heartbeat_message(name: str, node_id: int) -> Message:
     )
 
 
-def build(
-    eds: Path = od_model.EDS_PATH, bus_path: Path = od_model.BUS_PATH, errors_path: Path = od_model.ERRORS_PATH
-) -> Database:
-    bus = od_model.load_bus(bus_path)
+def build(eds: Path = od_model.EDS_PATH, errors_path: Path = od_model.ERRORS_PATH) -> Database:
     errors = od_model.load_errors(errors_path)
     messages = [
         Message(
@@ -135,7 +133,7 @@ def build(
     ]
     host_id = None
     sync_cob = None
-    for module, node_id in bus["nodes"].items():
+    for module, node_id in NODE_IDS.items():
         od = od_model.load_od(node_id, eds)
         host_id = od_model.host_node_id(od)
         sync_cob = od_model.default(od, 0x1005) & 0x7FF
@@ -145,18 +143,17 @@ def build(
         messages.append(_heartbeat_message(module, node_id))
     messages.insert(1, Message(frame_id=sync_cob, name="SYNC", length=0, signals=[], senders=[HOST]))
     messages.append(_heartbeat_message(HOST, host_id))
-    nodes = [Node(HOST), *(Node(m) for m in bus["nodes"])]
+    nodes = [Node(HOST), *(Node(m) for m in NODE_IDS)]
     return Database(messages=messages, nodes=nodes, version="cdra")
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--eds", type=Path, default=od_model.EDS_PATH)
-    parser.add_argument("--bus", type=Path, default=od_model.BUS_PATH)
     parser.add_argument("--errors", type=Path, default=od_model.ERRORS_PATH)
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
-    db = build(args.eds, args.bus, args.errors)
+    db = build(args.eds, args.errors)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     cantools.database.dump_file(db, str(args.out))
     # Read it back: what we wrote must be a DBC that cantools itself accepts.

@@ -14,8 +14,11 @@ from pathlib import Path
 import yaml
 from cpp_header import header_text, write_if_changed
 
-# The columns of the table, in order, with their cable counts.
-MODULE_CABLES = {"shoulder": 6, "elbow": 2, "wrist": 6}
+from cdra_arm import arm_file
+
+# The columns of the table, in order, with their cable counts: the modules of the thesis
+# prototype the table was computed for.
+MODULE_CABLES = {name: len(m.base) for name, m in arm_file.load().modules.items()}
 LENGTH_COUNT = sum(MODULE_CABLES.values())
 
 

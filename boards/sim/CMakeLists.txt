@@ -30,8 +30,10 @@ if(BUILD_TESTING)
     set(target sim_${name})
     add_executable(${target} ${src})
     target_compile_options(${target} PRIVATE ${CDRA_SIM_WARNINGS})
+    # CDRA_PYTHON: the interpreter with the arm package, for arm_to_truth.py.
     target_compile_definitions(${target} PRIVATE
-      CDRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      CDRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      CDRA_PYTHON="${Python3_EXECUTABLE}")
     target_link_libraries(${target} PRIVATE cdra_sim_board cdra_test_hal
                           GTest::gtest_main)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,6 @@
 """`cdra sim up | down | status`: the simulated arm, three cdra-sim processes (boards/sim).
 
-`up` starts one module controller per module of the default arm (bus.yaml node ids:
+`up` starts one module controller per module of the default arm (the roster's node ids:
 shoulder 1, elbow 2, wrist 3) in the background, each with its pid file, log and
 parameter storage in the runtime directory, and waits until every one has booted (its
 boot-up or heartbeat on the bus). `down` stops them (SIGTERM, then SIGKILL). While they

@@ -23,6 +23,7 @@ add_custom_command(
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/gen_table_3_1_header.py
           ${CDRA_TABLE_3_1_FILE} ${CDRA_TABLE_3_1_HEADER}
   DEPENDS ${CDRA_TABLE_3_1_FILE} ${PROJECT_SOURCE_DIR}/tools/gen_table_3_1_header.py
+          ${PROJECT_SOURCE_DIR}/arm/prototype_arm.yaml ${PROJECT_SOURCE_DIR}/arm/arm_file.py
           ${PROJECT_SOURCE_DIR}/tools/cpp_header.py
   COMMENT "Generating Table 3.1 of the thesis")
 target_sources(arm_ik_test PRIVATE ${CDRA_TABLE_3_1_HEADER})

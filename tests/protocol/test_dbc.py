@@ -14,10 +14,11 @@ import cantools
 import pytest
 from protocol_testing import PROTOCOL_DIR, FakeNetwork, load_vectors
 
+from cdra_arm.roster import NODE_IDS
 from cdra_protocol import gen_dbc, od_model
 
 VECTORS = [v for _, v in load_vectors()]
-ROLE = {1: "shoulder", 2: "elbow", 3: "wrist"}
+ROLE = {node_id: name for name, node_id in NODE_IDS.items()}
 
 
 def data_of(f: dict) -> bytes:
@@ -54,7 +55,7 @@ def test_dbc_agrees_with_canopen_on_random_frames(node_id: int, dbc: Any) -> Non
 
 def test_dbc_has_every_pdo_heartbeat_and_emcy(dbc: Any, bus: dict) -> None:
     names = {m.name for m in dbc.messages}
-    for role in bus["nodes"]:
+    for role in NODE_IDS:
         assert {f"{role}_{p}" for p in ("RPDO1", "TPDO1", "TPDO2", "TPDO3", "TPDO4")} <= names
         assert {f"{role}_EMCY", f"{role}_heartbeat"} <= names
     assert {"NMT", "SYNC", "host_heartbeat"} <= names

@@ -9,6 +9,7 @@ import pytest
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable, datatypes
 from protocol_testing import FakeNetwork
 
+from cdra_arm.roster import NODE_IDS
 from cdra_protocol import od_model
 
 U8, I8, U16, I16, U32, R32, VS = (
@@ -201,13 +202,13 @@ def test_joint_scaling_covers_every_angle(ods: dict) -> None:
 def test_heartbeat_consumer_is_the_host(ods: dict, bus: dict) -> None:
     od = ods[1]
     assert od_model.host_node_id(od) == 0x7F
-    assert od_model.host_node_id(od) not in bus["nodes"].values()
+    assert od_model.host_node_id(od) not in NODE_IDS.values()
     # The host produces well inside the consumer time: one late heartbeat is no fault.
     assert od_model.consumer_time_ms(od) >= 2 * bus["host"]["heartbeat_period_ms"]
 
 
 def test_node_ids(bus: dict) -> None:
-    assert bus["nodes"] == {"shoulder": 1, "elbow": 2, "wrist": 3}
+    assert NODE_IDS == {"shoulder": 1, "elbow": 2, "wrist": 3}
     assert bus["bitrate"] == 1_000_000
 
 

@@ -21,6 +21,7 @@ from canopen.objectdictionary import ODVariable, datatypes
 from canopen.sdo import SdoAbortedError, SdoClient
 from protocol_testing import VECTOR_DIR, FakeNetwork, load_vectors
 
+from cdra_arm.roster import NODE_IDS
 from cdra_protocol import make_vectors, od_model
 
 VECTORS = load_vectors()
@@ -84,7 +85,7 @@ def test_well_formed(stem: str, v: dict, bus: dict) -> None:
     assert set(v) <= {"name", "node", "given", "frames", "meaning"}
     assert {"name", "node", "frames", "meaning"} <= set(v)
     assert v["name"].startswith(f"{stem}/")
-    assert v["node"] in bus["nodes"].values()
+    assert v["node"] in NODE_IDS.values()
     assert isinstance(v["meaning"], dict)
     assert "service" in v["meaning"]
     assert v["frames"]

@@ -7,10 +7,11 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "cdra/generated/roster.h"
+#include "roster.h"
+
 namespace cdra::sim {
 namespace {
-
-constexpr const char* kModules[] = {"shoulder", "elbow", "wrist"};
 
 bool ParseDouble(const std::string& s, double* out) {
   char* end = nullptr;
@@ -136,13 +137,10 @@ bool ParseOptions(int argc, const char* const* argv,
       }
       o->node_id = static_cast<int>(n);
     } else if (arg == "--module") {
-      o->module_index = -1;
-      for (int i = 0; i < 3; ++i) {
-        if (value == kModules[i]) o->module_index = i;
-      }
+      o->module_index = ModuleIndexByName(value);
       if (o->module_index < 0) {
-        *error =
-            "--module must be shoulder, elbow or wrist, not '" + value + "'";
+        *error = "--module must be " + ModuleNames(", ", " or ") + ", not '" +
+                 value + "'";
         return false;
       }
     } else if (arg == "--interface") {
@@ -216,13 +214,14 @@ bool ParseOptions(int argc, const char* const* argv,
     return false;
   }
   if (o->module_index < 0) {
-    if (o->node_id > 3) {
-      *error = "--module is required for node ids other than 1, 2, 3";
+    o->module_index = ModuleIndexByNodeId(o->node_id);
+    if (o->module_index < 0) {
+      *error =
+          "--module is required for node ids other than " + DefaultNodeIds();
       return false;
     }
-    o->module_index = o->node_id - 1;  // protocol/bus.yaml
   }
-  o->module = kModules[o->module_index];
+  o->module = generated::kRoster[o->module_index].name;
   if (!have_channel) {
     o->channel =
         o->interface == BusInterface::kSocketCan ? "vcan0" : "239.74.163.2";

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <vector>
 
+#include "roster.h"
+
 namespace cdra::sim {
 namespace {
 
@@ -56,9 +58,9 @@ bool ParseTruth(const std::string& text, const std::string& module,
       }
       have_format = true;
     } else if (key == "module") {
-      if (!(in >> value) ||
-          (value != "shoulder" && value != "elbow" && value != "wrist")) {
-        return Fail(number, "expected 'module shoulder|elbow|wrist'", error);
+      if (!(in >> value) || ModuleIndexByName(value) < 0) {
+        return Fail(number, "expected 'module " + ModuleNames("|", "|") + "'",
+                    error);
       }
       in_module = value == module;
       if (in_module && s.found)

@@ -19,7 +19,7 @@ TEST(OptionsTest, DefaultsFollowTheNodeId) {
   std::string error;
   ASSERT_TRUE(Parse({"--node-id", "2"}, &o, &error)) << error;
   EXPECT_EQ(o.node_id, 2);
-  EXPECT_EQ(o.module, "elbow");  // protocol/bus.yaml
+  EXPECT_EQ(o.module, "elbow");  // arm/roster.yaml
   EXPECT_EQ(o.module_index, 1);
   EXPECT_EQ(o.interface, BusInterface::kUdpMulticast);
   EXPECT_EQ(o.channel, "239.74.163.2");

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cdra/generated/prototype_arm.h"
+#include "cdra/generated/roster.h"
 
 namespace cdra::sim {
 namespace {
@@ -67,18 +68,18 @@ TEST(TruthFileTest, ErrorsNameTheLine) {
 
 TEST(TruthFileTest, TheDefaultArmRoundTripsThroughArmToTruth) {
   const std::string out = ::testing::TempDir() + "cdra_sim_truth_test.txt";
-  const std::string command = std::string("python3 ") + CDRA_SOURCE_DIR +
+  const std::string command = std::string(CDRA_PYTHON) + " " + CDRA_SOURCE_DIR +
                               "/boards/sim/arm_to_truth.py -o " + out;
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const core::ArmGeometry<double> arm = generated::PrototypeArm<double>();
-  const char* const names[] = {"shoulder", "elbow", "wrist"};
   for (int k = 0; k < core::kModuleCount; ++k) {
     core::ModuleGeometry<double> g;
     std::string error;
-    ASSERT_TRUE(ReadTruthFile(out, names[k], &g, &error)) << error;
-    EXPECT_EQ(g.type, arm.module[k].type) << names[k];
-    EXPECT_EQ(g.base, arm.module[k].base) << names[k];
-    EXPECT_EQ(g.platform, arm.module[k].platform) << names[k];
+    const char* const name = generated::kRoster[k].name;
+    ASSERT_TRUE(ReadTruthFile(out, name, &g, &error)) << error;
+    EXPECT_EQ(g.type, arm.module[k].type) << name;
+    EXPECT_EQ(g.base, arm.module[k].base) << name;
+    EXPECT_EQ(g.platform, arm.module[k].platform) << name;
   }
   std::remove(out.c_str());
 }

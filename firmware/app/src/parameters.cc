@@ -4,6 +4,7 @@
 
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/generated/prototype_arm.h"
+#include "cdra/generated/roster.h"
 
 namespace cdra::app {
 namespace {
@@ -112,8 +113,13 @@ ParamError Validate(const Parameters& p) {
 
 bool DefaultModule(uint8_t node_id, ModuleParams* module,
                    GeometryParams* geometry) {
-  if (node_id < 1 || node_id > core::kModuleCount) return false;
-  const int index = node_id - 1;  // bus.yaml: shoulder 1, elbow 2, wrist 3
+  static_assert(generated::kRosterSize == core::kModuleCount,
+                "the roster's modules are the core's, in its order");
+  int index = -1;  // the roster's module with this default node id
+  for (int i = 0; i < generated::kRosterSize; ++i) {
+    if (generated::kRoster[i].node_id == node_id) index = i;
+  }
+  if (index < 0) return false;
   const core::ModuleGeometry<float> g =
       generated::PrototypeArm<float>().module[index];
   if (g.cables() > kMaxCables) return false;

@@ -15,8 +15,9 @@ from cdra.bus import drive, params, protocol
 from cdra.bus.drive import DriveState
 from cdra.bus.errors import NoSuchNodeError, ParameterError, RuntimeFault
 from cdra.bus.network import NMT_COMMANDS, NMT_STATES, HeartbeatMonitor, sdo_errors
+from cdra_arm import roster
 
-ROLES = {0: "unconfigured", 1: "shoulder", 2: "elbow", 3: "wrist"}
+ROLES = {0: "unconfigured", **{m.role: m.name for m in roster.MODULES}}  # 0x2000 sub 3
 JOINT_TYPES = {0: "unconfigured", 1: "revolute", 3: "spherical"}
 STORE_SIGNATURE = 0x65766173  # "save"
 RESTORE_SIGNATURE = 0x64616F6C  # "load"

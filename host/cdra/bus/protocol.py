@@ -4,7 +4,7 @@ They are the protocol package's (cdra_protocol: protocol/ in a checkout, its pac
 when installed), read through its reader `od_model`. Nothing here retypes a COB-ID, a period
 or an error code: the host node id and the consumer time come from the EDS (consumer
 heartbeat time), the SYNC COB-ID and period from the EDS, the host heartbeat period and the
-default node ids from bus.yaml, the EMCY and SDO abort codes from errors.yaml.
+default node ids from the module roster (arm/roster.yaml), the EMCY and SDO abort codes from errors.yaml.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from typing import Any
 import canopen
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable
 
+from cdra_arm.roster import NODE_IDS
 from cdra_protocol import od_model
 
 
@@ -114,7 +115,7 @@ def settings() -> BusSettings:
     }
     return BusSettings(
         bitrate=int(bus["bitrate"]),
-        node_ids={str(k): int(v) for k, v in bus["nodes"].items()},
+        node_ids=dict(NODE_IDS),
         host_id=od_model.host_node_id(od),
         host_heartbeat_period_s=bus["host"]["heartbeat_period_ms"] / 1000.0,
         consumer_time_s=od_model.consumer_time_ms(od) / 1000.0,
