@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import struct
 import time
 from pathlib import Path
 from types import TracebackType
@@ -28,6 +29,7 @@ from cdra.bus.udp_guard import check_udp_stays_local
 
 DEFAULT_SDO_TIMEOUT_S = 0.5
 DEFAULT_STATE_TIMEOUT_S = 2.0
+SDO_UPLOAD_REQUEST = 0x40  # CiA 301: initiate upload, client -> server
 SCAN_PACING = 16  # probes sent back to back before a short pause (a virtual bus drops bursts)
 
 
@@ -121,7 +123,8 @@ class ArmBus:
         """The node ids present: those answering an SDO probe or sending heartbeats within the window."""
         window = max(1.5 * self.settings.producer_heartbeat_s, 0.3) if window is None else window
         self.network.scanner.reset()
-        probe = b"\x40\x00\x10\x00\x00\x00\x00\x00"  # upload 0x1000:00
+        device_type = protocol.object_dictionary(1)["Device type"]  # every node has one
+        probe = struct.pack("<BHB4x", SDO_UPLOAD_REQUEST, device_type.index, device_type.subindex)
         for k, node_id in enumerate(n for n in range(1, 128) if n != self.settings.host_id):
             self.network.send_message(0x600 + node_id, probe)
             if k % SCAN_PACING == SCAN_PACING - 1:

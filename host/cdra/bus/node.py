@@ -1,4 +1,9 @@
-"""One module controller on the bus, seen from the host: SDO, NMT, drive, parameters, PDOs."""
+"""One module controller on the bus, seen from the host: SDO, NMT, drive, parameters, PDOs.
+
+Objects are addressed by their names in the EDS (`self.od["Statusword"]`,
+`self.od["Identity object"]["Vendor-ID"]`), as the firmware addresses them by the names
+generated from it: an index typed here could drift from the dictionary.
+"""
 
 from __future__ import annotations
 
@@ -9,25 +14,45 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import canopen
-from canopen.objectdictionary import ODVariable
+from canopen.objectdictionary import ODArray, ODVariable
 
 from cdra.bus import drive, params, protocol
 from cdra.bus.drive import DriveState
 from cdra.bus.errors import NoSuchNodeError, ParameterError, RuntimeFault
 from cdra.bus.network import NMT_COMMANDS, NMT_STATES, HeartbeatMonitor, sdo_errors
 from cdra_arm import roster
+from cdra_protocol import od_model
 
 ROLES = {0: "unconfigured", **{m.role: m.name for m in roster.MODULES}}  # 0x2000 sub 3
 JOINT_TYPES = {0: "unconfigured", 1: "revolute", 3: "spherical"}
 STORE_SIGNATURE = 0x65766173  # "save"
 RESTORE_SIGNATURE = 0x64616F6C  # "load"
-STORE_SUBS = {"all": 1, "communication": 2, "application": 3}
+# The entries of "Store parameters" and "Restore default parameters" by parameter group.
+STORE = {
+    "all": "Save all parameters",
+    "communication": "Save communication parameters",
+    "application": "Save application parameters",
+}
+RESTORE = {
+    "all": "Restore all default parameters",
+    "communication": "Restore communication default parameters",
+    "application": "Restore application default parameters",
+}
 POLL_S = 0.005
 PDO_INVALID = 1 << 31  # COB-ID bit 31: the PDO does not exist
 
 
+def _entries(obj: ODArray) -> list[ODVariable]:
+    """The entries of an array, sub-index 0 (their count) aside."""
+    return [obj[s] for s in sorted(obj.subindices) if s]
+
+
+def _key(var: ODVariable) -> tuple[int, int]:
+    return var.index, var.subindex
+
+
 def _is_pdo_comm(index: int) -> bool:
-    return 0x1400 <= index <= 0x15FF or 0x1800 <= index <= 0x19FF
+    return any(base <= index < base + od_model.MAX_PDOS for base in (od_model.RPDO_COMM, od_model.TPDO_COMM))
 
 
 @dataclass(frozen=True)
@@ -180,12 +205,12 @@ class ModuleNode:
         self.set_raw(var, value)
 
     def save(self, which: str = "all") -> None:
-        """Stores the parameters in the node's non-volatile memory (0x1010: all, communication, application)."""
-        self.set_raw((0x1010, STORE_SUBS[which]), STORE_SIGNATURE)
+        """Stores the parameters in the node's non-volatile memory (all, communication, application)."""
+        self.set_raw(self.od["Store parameters"][STORE[which]], STORE_SIGNATURE)
 
     def restore_defaults(self, which: str = "all") -> None:
-        """Restores the factory defaults at the next reset (0x1011)."""
-        self.set_raw((0x1011, STORE_SUBS[which]), RESTORE_SIGNATURE)
+        """Restores the factory defaults at the next reset (all, communication, application)."""
+        self.set_raw(self.od["Restore default parameters"][RESTORE[which]], RESTORE_SIGNATURE)
 
     def apply(self, entries: list[params.ParamEntry]) -> int:
         """Writes parameter values (e.g. a backup) where they differ from the node's; returns how many.
@@ -209,27 +234,29 @@ class ModuleNode:
         return len(todo)
 
     def identity(self) -> Identity:
-        role = self.get_raw((0x2000, 3))
-        joint = self.get_raw((0x2000, 1))
+        module, identity = self.od["Module"], self.od["Identity object"]
+        role = self.get_raw(module["Role"])
+        joint = self.get_raw(module["Joint type"])
         return Identity(
             node=self.id,
-            vendor_id=self.get_raw((0x1018, 1)),
-            product_code=self.get_raw((0x1018, 2)),
-            revision=self.get_raw((0x1018, 3)),
-            serial=self.get_raw((0x1018, 4)),
-            device_name=self.get_raw((0x1008, 0)),
-            hardware_version=self.get_raw((0x1009, 0)),
-            software_version=self.get_raw((0x100A, 0)),
+            vendor_id=self.get_raw(identity["Vendor-ID"]),
+            product_code=self.get_raw(identity["Product code"]),
+            revision=self.get_raw(identity["Revision number"]),
+            serial=self.get_raw(identity["Serial number"]),
+            device_name=self.get_raw(self.od["Manufacturer device name"]),
+            hardware_version=self.get_raw(self.od["Manufacturer hardware version"]),
+            software_version=self.get_raw(self.od["Manufacturer software version"]),
             role=ROLES.get(role, f"role {role}") if role else f"{self.role_name} (factory default by node id)",
-            label=self.get_raw((0x2001, 0)),
+            label=self.get_raw(self.od["Module label"]),
             joint_type=JOINT_TYPES.get(joint, f"type {joint}"),
-            cables=self.get_raw((0x2000, 2)),
+            cables=self.get_raw(module["Number of cables"]),
         )
 
     def ping(self) -> None:
         """NoSuchNodeError unless the node answers an SDO upload of its device type."""
-        with sdo_errors(self.id, 0x1000, 0, self.arm.sdo_timeout):
-            self.remote.sdo.upload(0x1000, 0)
+        var = self.od["Device type"]
+        with sdo_errors(self.id, var.index, var.subindex, self.arm.sdo_timeout):
+            self.remote.sdo.upload(var.index, var.subindex)
 
     # --- NMT ----------------------------------------------------------------
 
@@ -266,21 +293,21 @@ class ModuleNode:
     # --- drive (CiA 402) ----------------------------------------------------
 
     def statusword(self) -> int:
-        return self.get_raw((0x6041, 0))
+        return self.get_raw(self.od["Statusword"])
 
     def drive_state(self) -> DriveState | None:
         return drive.decode_statusword(self.statusword())
 
     def error_code(self) -> int:
-        """0x603F: the code of the latched fault (0 if none)."""
-        return self.get_raw((0x603F, 0))
+        """The code of the latched fault (0 if none)."""
+        return self.get_raw(self.od["Error code"])
 
     def fault_text(self) -> str:
         code = self.error_code()
         return f"fault 0x{code:04X} {protocol.settings().emcy_name(code)}" if code else "fault"
 
     def _controlword(self, value: int) -> None:
-        self.set_raw((0x6040, 0), value)
+        self.set_raw(self.od["Controlword"], value)
 
     def _wait_state(self, done: set[DriveState], timeout: float) -> DriveState | None:
         end = time.monotonic() + timeout
@@ -293,15 +320,16 @@ class ModuleNode:
     def hold_here(self) -> None:
         """Sets the setpoint of the active mode to the measured values, so enabling does not move.
 
-        Joint mode (0x6060 = -1): 0x2100 from 0x2202; cable-length mode (-2): 0x2101 from 0x2200
-        (the same scaled integers). Tension mode (-3) keeps its setpoint.
+        Joint mode (modes of operation -1): the joint angle setpoints from the joint angles;
+        cable-length mode (-2): the cable length setpoints from the cable lengths (the same
+        scaled integers). Tension mode (-3) keeps its setpoint.
         """
-        mode = self.get_raw((0x6060, 0))
-        pairs = {-1: (0x2202, 0x2100, 3), -2: (0x2200, 0x2101, 6)}
+        mode = self.get_raw(self.od["Modes of operation"])
+        pairs = {-1: ("Joint angle", "Joint angle setpoint"), -2: ("Cable length", "Cable length setpoint")}
         if mode in pairs:
-            measured, setpoint, n = pairs[mode]
-            for k in range(1, n + 1):
-                self.set_raw((setpoint, k), self.get_raw((measured, k)))
+            measured, setpoint = (self.od[name] for name in pairs[mode])
+            for var in _entries(setpoint):
+                self.set_raw(var, self.get_raw(measured[var.subindex]))
 
     def enable(self, timeout: float | None = None, hold: bool = True) -> None:
         """Takes the drive to operation enabled (CiA 402 transitions 2, 3, 4). RuntimeFault if it faults.
@@ -375,13 +403,12 @@ class ModuleNode:
             v = dict(self._values)
             received = dict(self._received)
 
-        def arr(index: int, n: int) -> list[float]:
-            return [float(v[(index, s)]) for s in range(1, n + 1) if (index, s) in v]
+        def arr(name: str) -> list[float]:
+            return [float(v[_key(e)]) for e in _entries(self.od[name]) if _key(e) in v]
 
-        sw = v.get((0x6041, 0))
-        return Telemetry(
-            self.id, None if sw is None else int(sw), arr(0x2202, 3), arr(0x2200, 6), arr(0x2201, 6), received
-        )
+        sw = v.get(_key(self.od["Statusword"]))
+        joints, lengths, tensions = arr("Joint angle"), arr("Cable length"), arr("Cable tension")
+        return Telemetry(self.id, None if sw is None else int(sw), joints, lengths, tensions, received)
 
     def wait_telemetry(self, timeout: float, after: float | None = None) -> Telemetry:
         """Waits for a TPDO1 received after `after` (monotonic; default now)."""
@@ -404,15 +431,16 @@ class RpdoSender:
     def __init__(self, node: ModuleNode) -> None:
         self.node = node
         self.map = node.remote.rpdo.map[1]
-        self._vars = {(v.index, v.subindex): v for v in self.map}
+        vars_ = {_key(v.od): v for v in self.map}
+        self._controlword = vars_[_key(node.od["Controlword"])]
+        self._joints = [vars_[_key(e)] for e in _entries(node.od["Joint angle setpoint"])]
         self._lock = threading.Lock()
         self.sent = 0
 
     def set(self, controlword: int, joints: list[float]) -> None:
         with self._lock:
-            self._vars[(0x6040, 0)].raw = controlword
-            for k in range(3):
-                var = self._vars[(0x2100, k + 1)]
+            self._controlword.raw = controlword
+            for k, var in enumerate(self._joints):
                 var.raw = round((joints[k] if k < len(joints) else 0.0) / float(var.od.factor))
 
     def __call__(self) -> None:
