@@ -93,7 +93,7 @@ class ArmBus:
     # --- nodes --------------------------------------------------------------
 
     def node_id(self, key: int | str) -> int:
-        """A node id from an id (1..127) or a module name of bus.yaml (shoulder, elbow, wrist)."""
+        """A node id from an id (1..127) or a module name of the roster (shoulder, elbow, wrist)."""
         if isinstance(key, str) and key.strip().lower() in self.settings.node_ids:
             return self.settings.node_ids[key.strip().lower()]
         try:
@@ -116,7 +116,7 @@ class ArmBus:
         return node
 
     def default_nodes(self) -> list[ModuleNode]:
-        """The modules of the default arm (bus.yaml nodes), in id order."""
+        """The modules of the default arm (the roster's node ids), in id order."""
         return [self.node(n) for n in sorted(self.settings.node_ids.values())]
 
     def scan(self, window: float | None = None) -> list[int]:
