@@ -15,7 +15,7 @@ from typing import Any
 import pytest
 import yaml
 
-from cdra import arm_file
+from cdra_arm import arm_file
 
 REPO = Path(__file__).resolve().parents[2]
 DOCS = REPO / "docs"

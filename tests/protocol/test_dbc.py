@@ -11,13 +11,14 @@ from typing import Any
 
 import canopen
 import cantools
-import gen_dbc
-import od_model
 import pytest
 from protocol_testing import PROTOCOL_DIR, FakeNetwork, load_vectors
 
+from cdra_arm.roster import NODE_IDS
+from cdra_protocol import gen_dbc, od_model
+
 VECTORS = [v for _, v in load_vectors()]
-ROLE = {1: "shoulder", 2: "elbow", 3: "wrist"}
+ROLE = {node_id: name for name, node_id in NODE_IDS.items()}
 
 
 def data_of(f: dict) -> bytes:
@@ -54,7 +55,7 @@ def test_dbc_agrees_with_canopen_on_random_frames(node_id: int, dbc: Any) -> Non
 
 def test_dbc_has_every_pdo_heartbeat_and_emcy(dbc: Any, bus: dict) -> None:
     names = {m.name for m in dbc.messages}
-    for role in bus["nodes"]:
+    for role in NODE_IDS:
         assert {f"{role}_{p}" for p in ("RPDO1", "TPDO1", "TPDO2", "TPDO3", "TPDO4")} <= names
         assert {f"{role}_EMCY", f"{role}_heartbeat"} <= names
     assert {"NMT", "SYNC", "host_heartbeat"} <= names
@@ -164,5 +165,5 @@ def test_dbc_follows_the_eds(tmp_path: Path) -> None:
 
 def test_generator_cli(tmp_path: Path) -> None:
     out = tmp_path / "sub" / "cdra.dbc"
-    subprocess.run([sys.executable, str(PROTOCOL_DIR / "tools" / "gen_dbc.py"), "--out", str(out)], check=True)
+    subprocess.run([sys.executable, "-m", "cdra_protocol.gen_dbc", "--out", str(out)], check=True)
     assert "BO_ 641 shoulder_TPDO2: 8 shoulder" in out.read_text(encoding="utf-8")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import struct
 import time
 from pathlib import Path
 from types import TracebackType
@@ -23,9 +24,12 @@ from cdra.bus.network import (
     open_network,
 )
 from cdra.bus.node import ModuleNode
+from cdra.bus.sim_state import running_bus_layer
+from cdra.bus.udp_guard import check_udp_stays_local
 
 DEFAULT_SDO_TIMEOUT_S = 0.5
 DEFAULT_STATE_TIMEOUT_S = 2.0
+SDO_UPLOAD_REQUEST = 0x40  # CiA 301: initiate upload, client -> server
 SCAN_PACING = 16  # probes sent back to back before a short pause (a virtual bus drops bursts)
 
 
@@ -89,7 +93,7 @@ class ArmBus:
     # --- nodes --------------------------------------------------------------
 
     def node_id(self, key: int | str) -> int:
-        """A node id from an id (1..127) or a module name of bus.yaml (shoulder, elbow, wrist)."""
+        """A node id from an id (1..127) or a module name of the roster (shoulder, elbow, wrist)."""
         if isinstance(key, str) and key.strip().lower() in self.settings.node_ids:
             return self.settings.node_ids[key.strip().lower()]
         try:
@@ -112,14 +116,15 @@ class ArmBus:
         return node
 
     def default_nodes(self) -> list[ModuleNode]:
-        """The modules of the default arm (bus.yaml nodes), in id order."""
+        """The modules of the default arm (the roster's node ids), in id order."""
         return [self.node(n) for n in sorted(self.settings.node_ids.values())]
 
     def scan(self, window: float | None = None) -> list[int]:
         """The node ids present: those answering an SDO probe or sending heartbeats within the window."""
         window = max(1.5 * self.settings.producer_heartbeat_s, 0.3) if window is None else window
         self.network.scanner.reset()
-        probe = b"\x40\x00\x10\x00\x00\x00\x00\x00"  # upload 0x1000:00
+        device_type = protocol.object_dictionary(1)["Device type"]  # every node has one
+        probe = struct.pack("<BHB4x", SDO_UPLOAD_REQUEST, device_type.index, device_type.subindex)
         for k, node_id in enumerate(n for n in range(1, 128) if n != self.settings.host_id):
             self.network.send_message(0x600 + node_id, probe)
             if k % SCAN_PACING == SCAN_PACING - 1:
@@ -172,13 +177,11 @@ def connect(
     the environment, the config file, a running `cdra sim up`, the default). `options`
     are passed on to can.Bus (e.g. receive_own_messages, tty_baudrate). `bus`: a python-can
     bus to use instead of opening one. A udp_multicast bus whose route is not loopback is
-    refused unless allow_lan (`cdra.sim.check_udp_stays_local`).
+    refused unless allow_lan (`cdra.bus.udp_guard`).
     """
-    from cdra import sim  # the bus of a running simulated arm (layer 4)
-
-    config = resolve(interface, channel, bitrate, config_file, sim_layer=sim.running_bus_layer())
+    config = resolve(interface, channel, bitrate, config_file, sim_layer=running_bus_layer())
     if options:
         config = dataclasses.replace(config, options={**config.options, **options})
     if bus is None:
-        sim.check_udp_stays_local(config, allow_lan)
+        check_udp_stays_local(config, allow_lan)
     return ArmBus(config, heartbeat=heartbeat, sdo_timeout=sdo_timeout, state_timeout=state_timeout, bus=bus)

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Worst-case bus load of the cdra bus, computed from cdra.eds and bus.yaml.
 
 Every stream is counted at the highest rate its parameters allow, each frame with
@@ -13,7 +12,7 @@ worst-case bit stuffing (od_model.frame_bits):
 A stream whose rate nothing bounds (an event-driven PDO without inhibit time, an EMCY
 without inhibit time, an event-driven RPDO) is an error, not a guess.
 
-Usage: busload.py [--eds FILE] [--bus FILE] [--json]
+Usage: python -m cdra_protocol.busload [--eds FILE] [--bus FILE] [--json]
 Exit status: 0 within budget.limit, 1 over it, 2 a stream is unbounded.
 """
 
@@ -25,7 +24,8 @@ import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-import od_model
+from cdra_arm.roster import NODE_IDS
+from cdra_protocol import od_model
 
 
 class UnboundedRateError(ValueError):
@@ -111,7 +111,7 @@ def compute(eds: Path = od_model.EDS_PATH, bus_path: Path = od_model.BUS_PATH) -
     streams: list[Stream] = []
     sync_rates = set()
     host_ids = set()
-    for name, node_id in bus["nodes"].items():
+    for name, node_id in NODE_IDS.items():
         od = od_model.load_od(node_id, eds)
         sync_rates.add(sync_rate_hz(od))
         host_ids.add(od_model.host_node_id(od))
@@ -119,7 +119,7 @@ def compute(eds: Path = od_model.EDS_PATH, bus_path: Path = od_model.BUS_PATH) -
     if len(sync_rates) != 1 or len(host_ids) != 1:
         raise ValueError("the nodes disagree on the SYNC period or the host node id")
     sync_hz = sync_rates.pop()
-    sync_cob = od_model.default(od_model.load_od(next(iter(bus["nodes"].values())), eds), 0x1005) & 0x7FF
+    sync_cob = od_model.default(od_model.load_od(next(iter(NODE_IDS.values())), eds), 0x1005) & 0x7FF
     if sync_hz:
         streams.insert(0, Stream("host SYNC", sync_cob, 0, sync_hz))
     host_hb_ms = bus["host"]["heartbeat_period_ms"]
