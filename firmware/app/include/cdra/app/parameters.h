@@ -134,8 +134,8 @@ ParamError Validate(const Parameters& p);
 // The factory geometry for a node id: the module of the embedded default
 // arm (arm/prototype_arm.yaml, generated PrototypeArm) that the module
 // roster (arm/roster.yaml) assigns the id (1 shoulder, 2 elbow, 3 wrist),
-// with home lengths at R = I. False, and `geometry` untouched, for any other id: the module
-// stays unconfigured until configured over SDO.
+// with home lengths at R = I. False, and `geometry` untouched, for any other
+// id: the module stays unconfigured until configured over SDO.
 bool DefaultModule(uint8_t node_id, ModuleParams* module,
                    GeometryParams* geometry);
 

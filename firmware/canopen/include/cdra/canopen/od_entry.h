@@ -1,5 +1,5 @@
 // One sub-object of the object dictionary, as the generator
-// (protocol/tools/gen_od_cpp.py) emits it from protocol/cdra.eds, and the
+// (protocol/gen_od_cpp.py) emits it from protocol/cdra.eds, and the
 // table of all of them.
 #ifndef CDRA_CANOPEN_OD_ENTRY_H_
 #define CDRA_CANOPEN_OD_ENTRY_H_
