@@ -1,5 +1,5 @@
 """The `cdra` command line: arm IK, FK and module statics (contract: docs/cli.md), and the
-bus commands of cdra/commands/bus.py (scan, status, params, move, monitor, sim, ...: docs/bus.md).
+bus commands of cdra/commands/ (scan, status, params, move, monitor, sim, ...: docs/bus.md).
 
 Exit codes: 0 success; 2 bad input (one line on stderr, `cdra: error: ...`),
 or in --batch mode at least one failed line; 1 an internal error.
@@ -17,9 +17,9 @@ from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
+from cdra import commands as bus_commands
 from cdra.arm import Arm, ClosureReport, FkSolution, IkSolution
 from cdra.arm_file import MODULE_NAMES
-from cdra.commands import bus as bus_commands
 from cdra.pose import parse_pose_text, pose_matrix
 
 EXIT_OK = 0

@@ -1,1 +1,46 @@
-"""Subcommands of the `cdra` command line that live outside cdra/cli.py (`register(subparsers)`)."""
+"""The bus commands of `cdra` (docs/bus.md), one module per group: scan (scan, status), drive
+(enable, disable, reset, quickstop), nmt, params, move, monitor and sim; common holds what they
+share.
+
+`register(subparsers)` adds them to the `cdra` parser; each sets `bus_handler`, which
+`run(args, stdout)` calls. Exit codes: 0 success; 2 bad input, no bus, no such node, or
+an SDO abort (one line `cdra: error: ...` on stderr); 1 a runtime fault: a module
+faulted, or did not reach the state asked for in time (one line `cdra: fault: ...`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from typing import Any, TextIO
+
+from cdra.bus import BusError, RuntimeFault
+from cdra.commands import drive, monitor, move, nmt, params, scan, sim
+from cdra.commands.common import one_line
+
+BUS_COMMANDS = ("scan", "status", "enable", "disable", "reset", "quickstop", "nmt", "params", "move", "monitor", "sim")
+GROUPS = (scan, drive, nmt, params, move, monitor, sim)  # in the order of BUS_COMMANDS
+
+
+class BusInputError(ValueError):
+    """A bus error the CLI reports as bad input (exit 2)."""
+
+
+def register(sub: Any) -> None:
+    """Adds the bus commands to the `cdra` subparsers."""
+    for group in GROUPS:
+        group.register(sub)
+
+
+def run(args: argparse.Namespace, stdout: TextIO) -> int:
+    """Runs a bus command; BusInputError for exit 2, prints and returns 1 on a runtime fault."""
+    for name in ("canopen", "can"):  # their log records would add lines to stderr
+        logging.getLogger(name).addHandler(logging.NullHandler())
+    try:
+        return args.bus_handler(args, stdout)
+    except RuntimeFault as e:
+        sys.stderr.write(f"cdra: fault: {one_line(e)}\n")
+        return 1
+    except (BusError, OSError) as e:
+        raise BusInputError(one_line(e)) from None
