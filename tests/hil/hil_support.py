@@ -200,9 +200,13 @@ class CliResult:
     stderr: str
 
     def json(self) -> Any:
+        """The one JSON object on stdout, checked to be written exactly as `cdra` always wrote it
+        (", " and ": " separators, ASCII, no NaN): scripts may compare the bytes."""
         assert self.returncode == 0, self.stderr
         assert self.stdout.count("\n") == 1, self.stdout
-        return json.loads(self.stdout)
+        doc = json.loads(self.stdout)
+        assert self.stdout == json.dumps(doc, allow_nan=False, separators=(", ", ": ")) + "\n", self.stdout
+        return doc
 
 
 def cdra_cli(*args: str, fresh_process: bool = False, env: dict[str, str] | None = None) -> CliResult:

@@ -1,9 +1,11 @@
 """One motion scenario through the CLI: `cdra move` takes a module to joint angles, what the
-firmware reports matches the sim's true plant and the host's kinematics; `cdra monitor --log`
-records the bus in a file python-can reads back (candump .log, .asc, .blf)."""
+firmware reports matches the sim's true plant and the host's kinematics; the same from Python
+(`cdra.bus.move_node`); `cdra monitor --log` records the bus in a file python-can reads back
+(candump .log, .asc, .blf)."""
 
 from __future__ import annotations
 
+import itertools
 import time
 from pathlib import Path
 
@@ -13,7 +15,10 @@ import pytest
 from hil_support import IN_VM, STATS, Host, Sims, cdra_cli
 
 import cdra
+import cdra.bus
 from cdra.bus.drive import DriveState
+from cdra.bus.errors import ParameterError
+from cdra.bus.motion import MoveResult
 
 MOVES = {2: ("elbow", [0.3]), 1: ("shoulder", [0.2, 0.3, 0.1])}
 
@@ -59,6 +64,38 @@ def test_move_reaches_the_target(clean: Host, sims: Sims, node_id: int) -> None:
     assert np.abs(true_lengths - ik).max() < 0.05  # the plant is the nominal arm
     assert np.abs(reported - ik).max() < 1.0  # what the encoders say (cable stretch aside)
     assert all(x > 0 for x in out["tensions"][:cables])
+
+
+def test_move_node_from_python(clean: Host, sims: Sims) -> None:
+    """The library call `cdra move` wraps: a MoveResult, progress reports, bad targets refused."""
+    h, t = clean, clean.transport
+    sims.power_cycle(2, h.arm)
+    h.dirty.add(2)
+    elbow = h.node(2)
+    seen: list[tuple[float, float]] = []
+    result = cdra.bus.move_node(
+        h.arm,
+        elbow,
+        [0.5],
+        tolerance=0.01,
+        timeout=t.wall(5.0),
+        sync_period=t.wall(0.004),
+        on_progress=lambda ramp, error: seen.append((ramp, error)),
+    )
+    assert isinstance(result, MoveResult) and result.node == 2
+    assert result.state == DriveState.OPERATION_ENABLED
+    assert result.max_error <= 0.01 and abs(result.joints[0] - 0.5) <= 0.01, result
+    assert len(result.lengths) == len(result.tensions) == 6 and all(x > 0 for x in result.tensions[:2])
+    assert seen and seen[-1][0] == 1.0 and seen[-1][1] <= 0.01
+    assert all(a <= b for (a, _), (b, _) in itertools.pairwise(seen)), "the ramp only goes forward"
+    truth = sims.truth_after(2, sims.truth(2)["time_s"] + 0.15)
+    assert abs(truth["joints_rad"][0] - 0.5) < 0.02, truth
+    assert result.to_json()["state"] == "operation enabled"
+    with pytest.raises(ParameterError, match="outside"):
+        cdra.bus.move_node(h.arm, elbow, [3.0])
+    with pytest.raises(ParameterError, match="has 1 joint angle"):
+        cdra.bus.move_node(h.arm, elbow, [0.1, 0.2])
+    STATS.add(f"{t.name}: move_node elbow to 0.5 rad: {result.joints[0]:.4f} rad in {result.time_s:.2f} s")
 
 
 def test_re_enabling_after_an_unpowered_spell_takes_the_slack_up(clean: Host, sims: Sims) -> None:
