@@ -18,7 +18,7 @@ from cdra.bus.config import BusConfig, resolve
 from cdra.bus.connection import ArmBus, connect
 from cdra.bus.drive import DriveState, decode_statusword
 from cdra.bus.errors import BusError, NoBusError, NoSuchNodeError, ParameterError, RuntimeFault, SdoAbort
-from cdra.bus.motion import move_node as move_node  # its result type: cdra.bus.motion.MoveResult
+from cdra.bus.motion import MoveResult, move_node
 from cdra.bus.network import Emcy
 from cdra.bus.node import Identity, ModuleNode, Telemetry
 
@@ -30,6 +30,7 @@ __all__ = [
     "Emcy",
     "Identity",
     "ModuleNode",
+    "MoveResult",
     "NoBusError",
     "NoSuchNodeError",
     "ParameterError",
@@ -38,5 +39,6 @@ __all__ = [
     "Telemetry",
     "connect",
     "decode_statusword",
+    "move_node",
     "resolve",
 ]
