@@ -85,6 +85,15 @@ def test_errors_name_the_problem() -> None:
     assert "unknown log format '.txt'" in one_error("monitor", *EMPTY, "--log", "bus.txt")
 
 
+def test_a_bad_module_is_refused_before_any_bus_is_opened() -> None:
+    """A bus that cannot be opened here (socketcan without AF_CAN) must not hide the real mistake."""
+    closed = ["--interface", "socketcan", "--channel", "no-such-can"]
+    expected = "expected a module name (shoulder, elbow, wrist) or a node id 1..127, got"
+    assert expected in one_error("move", *closed, "--module", "foo", "--angles", "0.1")
+    assert expected in one_error("status", *closed, "--node", "200")
+    assert expected in one_error("enable", *closed, "--node", "wirst")
+
+
 def test_tables_off_a_terminal_are_plain_text(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("FORCE_COLOR", "1")  # rich's override: not taken off a terminal
     r = run_cli("monitor", *EMPTY, "--duration", "0.2", "--interval", "0.1", "--no-sync")

@@ -18,6 +18,7 @@ from rich.table import Table
 from rich.text import Text
 
 from cdra.bus import ArmBus, ModuleNode, connect
+from cdra_arm import roster
 
 HEARTBEAT_NOTE = (
     "The modules watch the host's heartbeat: each one faults (EMCY 0x8130, heartbeat lost) and goes to "
@@ -131,10 +132,26 @@ def bus_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--allow-lan", action="store_true", help="let a udp_multicast bus onto the local network")
 
 
+def node_key(text: str) -> str:
+    """A module name of the roster or a node id 1..127, checked before any bus is opened."""
+    if text.strip().lower() in roster.MODULE_NAMES:
+        return text
+    try:
+        valid = 1 <= int(text, 0) <= 127
+    except ValueError:
+        valid = False
+    if not valid:
+        raise argparse.ArgumentTypeError(
+            f"expected a module name ({', '.join(roster.MODULE_NAMES)}) or a node id 1..127, got {text!r}"
+        )
+    return text
+
+
 def node_option(parser: argparse.ArgumentParser, what: str = "the node") -> None:
     parser.add_argument(
         "--node",
         action="append",
+        type=node_key,
         metavar="N",
         help=f"{what}: an id or a module name (repeatable; default: all modules)",
     )

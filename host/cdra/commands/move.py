@@ -9,12 +9,12 @@ from typing import Any, TextIO
 from cdra.bus import move_node
 from cdra.bus.errors import ParameterError
 from cdra.bus.motion import check_target
-from cdra.commands.common import add_command, fmt, label, open_bus, positive, progress, show, write_json
+from cdra.commands.common import add_command, fmt, label, node_key, open_bus, positive, progress, show, write_json
 
 
 def register(sub: Any) -> None:
     p = add_command(sub, "move", "move one module to joint angles (simple joint-space ramp over RPDO1)", _move)
-    p.add_argument("--module", required=True, help="shoulder, elbow, wrist (or a node id)")
+    p.add_argument("--module", required=True, type=node_key, help="shoulder, elbow, wrist (or a node id)")
     p.add_argument("--angles", required=True, metavar="'phi,theta,sigma' or 'alpha'", help="target joint angles (rad)")
     p.add_argument("--speed", type=positive, default=0.5, metavar="RAD_S", help="joint speed of the ramp (0.5 rad/s)")
     p.add_argument("--tolerance", type=positive, default=0.01, metavar="RAD", help="arrival tolerance (0.01 rad)")
