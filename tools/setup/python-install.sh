@@ -31,9 +31,11 @@ fi
 python="$venv/bin/python"
 pip=("$python" -m pip install --quiet --disable-pip-version-check)
 build_requires=$("$python" -c 'import tomllib
+requires = {}  # each requirement once, in the order met
 for package in ("arm", "protocol", "host"):
     with open(f"{package}/pyproject.toml", "rb") as f:
-        print("\n".join(tomllib.load(f)["build-system"]["requires"]))')
+        requires.update(dict.fromkeys(tomllib.load(f)["build-system"]["requires"]))
+print("\n".join(requires))')
 mapfile -t build_requires <<<"$build_requires"
 echo "pip: ${build_requires[*]}"
 "${pip[@]}" "${build_requires[@]}"
