@@ -2,12 +2,17 @@
 
 Provenance comment, include guard (from the header's file name) and namespace
 cdra::generated around a body; the file is written only when its text changes,
-so the build does not recompile what did not change.
+so the build does not recompile what did not change (the protocol package's
+write_if_changed, which its generators use too).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+
+from cdra_protocol.generated_file import write_if_changed
+
+__all__ = ["header_text", "write_if_changed"]
 
 
 def header_text(
@@ -33,9 +38,3 @@ def header_text(
             "",
         ]
     )
-
-
-def write_if_changed(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists() or path.read_text() != text:
-        path.write_text(text)
