@@ -4,7 +4,7 @@
 shoulder 1, elbow 2, wrist 3) in the background, each with its pid file, log and
 parameter storage in the runtime directory, and waits until every one has booted (its
 boot-up or heartbeat on the bus). `down` stops them (SIGTERM, then SIGKILL). While they
-run, `cdra.bus.connect()` without arguments finds their bus (config layer 4).
+run, `cdra.bus.connect()` without arguments finds their bus (config layer 5).
 
 The runtime directory and the state file there are the bus layer's (cdra.bus.sim_state),
 which reads them to find the sim's bus: the bus never imports this module. The executable:

@@ -35,6 +35,25 @@ def test_layers_highest_first(tmp_path: Path) -> None:
     assert (c.interface, c.channel, c.source) == ("socketcan", "vcan7", "cdra sim up")
 
 
+def test_python_can_configuration_is_a_layer(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """python-can's own files and environment, below cdra's layers and above the sim's bus."""
+    monkeypatch.setenv("HOME", str(tmp_path))
+    for name in ("CAN_INTERFACE", "CAN_CHANNEL", "CAN_BITRATE", "CAN_CONFIG"):
+        monkeypatch.delenv(name, raising=False)
+    nothing = {config.ENV_CONFIG: str(tmp_path / "no-such.yaml")}
+    assert config.python_can_layer() == {}
+    (tmp_path / ".canrc").write_text("[default]\ninterface = pcan\nchannel = PCAN_USBBUS1\nbitrate = 500000\n")
+    c = config.resolve(env=nothing)
+    assert (c.interface, c.channel, c.bitrate, c.source) == ("pcan", "PCAN_USBBUS1", 500000, "python-can configuration")
+    monkeypatch.setenv("CAN_CHANNEL", "PCAN_USBBUS2")  # python-can's environment over its files
+    assert config.resolve(env=nothing).channel == "PCAN_USBBUS2"
+    assert config.resolve(env={**nothing, config.ENV_INTERFACE: "socketcan"}).interface == "socketcan"
+    assert config.resolve(env=nothing, sim_layer={"interface": "socketcan", "channel": "vcan7"}).interface == "pcan"
+    monkeypatch.setenv("CAN_INTERFACE", "nonesuch")
+    with pytest.raises(config.ConfigError, match='python-can configuration: Unknown interface type "nonesuch"'):
+        config.resolve(env=nothing)
+
+
 def test_bad_config_files_are_one_line_errors(tmp_path: Path) -> None:
     path = tmp_path / "bus.yaml"
     for text, message in (

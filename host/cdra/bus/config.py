@@ -6,8 +6,11 @@ Layers, highest first (docs/bus.md):
 2. the environment: CDRA_CAN_INTERFACE, CDRA_CAN_CHANNEL, CDRA_CAN_BITRATE;
 3. the config file: --bus-config FILE, else $CDRA_BUS_CONFIG, else
    $XDG_CONFIG_HOME/cdra/bus.yaml (~/.config/cdra/bus.yaml);
-4. the bus of the simulated arm that `cdra sim up` started, while it runs;
-5. the default: socketcan on vcan0 where the kernel has CAN and vcan0 exists, else
+4. python-can's own configuration, as its own tools read it (can.util.load_config:
+   $CAN_INTERFACE, $CAN_CHANNEL, $CAN_BITRATE, $CAN_CONFIG, ~/can.conf, /etc/can.conf,
+   ~/.can, ~/.canrc);
+5. the bus of the simulated arm that `cdra sim up` started, while it runs;
+6. the default: socketcan on vcan0 where the kernel has CAN and vcan0 exists, else
    python-can's udp_multicast on its IPv4 group; bitrate from protocol/bus.yaml.
 
 The interface comes from the highest layer that names one. A layer's channel, bitrate
@@ -24,6 +27,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import can
+import can.util
 import yaml
 
 from cdra.bus import protocol
@@ -141,6 +146,27 @@ def _env_layer(env: Mapping[str, str]) -> dict[str, Any]:
     return layer
 
 
+def python_can_layer() -> dict[str, Any]:
+    """The layer python-can's own configuration gives; {} where none of its sources names an
+    interface (load_config would refuse that, for lack of one)."""
+    sources = (can.rc, can.util.load_environment_config(), can.util.load_file_config())
+    if not any(source.get("interface") or source.get("bustype") for source in sources):
+        return {}
+    try:
+        config = dict(can.util.load_config())
+    except (can.CanInterfaceNotImplementedError, ValueError) as e:
+        raise ConfigError(f"python-can configuration: {e}") from None
+    layer: dict[str, Any] = {"interface": config.pop("interface")}
+    if config.get("channel") is not None:
+        layer["channel"] = str(config.pop("channel"))
+    if config.get("bitrate") is not None:
+        layer["bitrate"] = _bitrate(config.pop("bitrate"), "python-can configuration")
+    options = {k: v for k, v in config.items() if v is not None}
+    if options:
+        layer["options"] = options  # like python-can: its other keys go to can.Bus
+    return layer
+
+
 def resolve(
     interface: str | None = None,
     channel: str | None = None,
@@ -159,6 +185,7 @@ def resolve(
         ("arguments", args),
         ("environment", _env_layer(env)),
         (f"config file {path}", read_config_file(path)),
+        ("python-can configuration", python_can_layer()),
     ]
     if sim_layer:
         layers.append(("cdra sim up", sim_layer))

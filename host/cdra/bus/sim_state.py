@@ -1,7 +1,7 @@
 """Where a running simulated arm (`cdra sim up`) records itself: its runtime directory and state file.
 
 `cdra.sim` starts and stops the cdra-sim processes and writes this record; the bus reads it to
-find the simulated arm's bus (config layer 4, `connect()` without arguments). It lives in the bus
+find the simulated arm's bus (config layer 5, `connect()` without arguments). It lives in the bus
 layer so that the bus never imports `cdra.sim`, which sits above it.
 
 Runtime directory (the same as cdra-sim's own default, so storage files are shared):
@@ -98,7 +98,7 @@ def write_state(folder: Path, state: SimState) -> None:
 
 
 def running_bus_layer() -> dict[str, Any] | None:
-    """The bus of a running `cdra sim up` (config layer 4), or None."""
+    """The bus of a running `cdra sim up` (config layer 5), or None."""
     state = read_state()
     if state is None or not any(n.alive for n in state.nodes):
         return None
