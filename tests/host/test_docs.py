@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -86,11 +88,14 @@ def test_cli_page_examples_print_what_the_page_shows() -> None:
     examples = console_examples()
     assert len(examples) >= 10
     last = 0
+    # The page's `cdra` is the one of the interpreter running the tests (its environment's bin/),
+    # whether or not that environment is active in the shell.
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
     for command, expected in examples:
         if command == "echo $?":
             assert expected == str(last), "exit code of the command before '$ echo $?'"
             continue
-        r = subprocess.run(["bash", "-c", command], capture_output=True, text=True, timeout=120, check=False)
+        r = subprocess.run(["bash", "-c", command], capture_output=True, text=True, timeout=120, check=False, env=env)
         last = r.returncode
         assert same_output(r.stdout + r.stderr, expected), f"$ {command}\n{r.stdout}{r.stderr}"
 
