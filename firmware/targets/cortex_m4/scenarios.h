@@ -25,6 +25,7 @@
 #include "cdra/core/scalar.h"
 #include "cdra/core/stiffness.h"
 #include "cdra/core/tension_closure.h"
+#include "cdra/core/tension_distribution.h"
 #include "cdra/core/tilt_torsion.h"
 #include "cdra/core/types.h"
 #include "cdra/generated/prototype_arm.h"
@@ -374,6 +375,30 @@ void VelocityMaps(Outputs<T>& out) {
   out.PutAll(core::ToolAcceleration(arm, rotation, l_dot, l_ddot));
 }
 
+// The exact minimum-norm tensions of the hybrid law (§5.3.1) for the posed
+// shoulder, elbow and wrist under a load moment (N mm), cables within
+// [5, 200] N: the status, the number of cables on a bound and the tensions.
+template <typename T>
+void OptimalTensionScenario(Outputs<T>& out) {
+  const ArmGeometry<T> arm = generated::PrototypeArm<T>();
+  const T moments[3][3] = {{T(500), T(-800), T(300)},
+                           {T(1000), T(0), T(0)},
+                           {T(-200), T(400), T(150)}};
+  for (int k = 0; k < core::kModuleCount; ++k) {
+    const ModuleGeometry<T>& g = arm.module[k];
+    const auto s =
+        core::ComputeCables(g, core::ModuleRotation(g, PosedJoints(arm, k)));
+    const core::StructureMatrix<T> A = core::Structure(g, s);
+    core::WrenchVector<T> d(A.rows());
+    for (int i = 0; i < A.rows(); ++i) d(i) = moments[k][i];
+    const core::TensionSolution<T> t =
+        core::MinimumNormTensions(A, d, T(5), T(200));
+    out.Put(T(static_cast<int>(t.status)));
+    out.Put(T(t.active));
+    out.PutAll(t.tensions);
+  }
+}
+
 template <typename T>
 struct Scenario {
   const char* name;
@@ -399,6 +424,7 @@ inline constexpr Scenario<T> kScenarios[] = {
     {"arm IK -> FK round trip", &ArmIkRoundTrip<T>, 1e-3f, 1e-5f},
     {"arm IK optimising theta_os2", &ArmIkOptimised<T>, 2e-2f, 1e-3f},
     {"velocity and acceleration maps", &VelocityMaps<T>, 1e-3f, 1e-4f},
+    {"optimal tensions (5.1-5.2)", &OptimalTensionScenario<T>, 1e-2f, 1e-4f},
 };
 
 template <typename T>
