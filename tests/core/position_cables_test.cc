@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <random>
 
@@ -206,6 +207,52 @@ TEST(PositionCablesTest, Equation52GivesBackThePositionTensions) {
         tp_pos + n_pos * n_force.fullPivLu().solve(t_force - tp_force);
     EXPECT_LT((from_52 - t_pos).cwiseAbs().maxCoeff(), 1e-8) << trial;
   }
+}
+
+// A rigid rotation's cable rates, seen by the position cables alone, give
+// back every cable's (l_dot = J omega, (4.2)): the rates the force cables of
+// the hybrid law are damped against. The reference is a central difference
+// of the cable lengths (3.13) along the rotation, independent of A.
+TEST(PositionCablesTest, ImpliedRatesAreTheRigidMotionsRates) {
+  for (int module : {kShoulder, kElbow, kWrist}) {
+    const ModuleGeometry<double> g =
+        generated::PrototypeArm<double>().module[module];
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 20; ++trial) {
+      const JointVector<double> alpha =
+          JointVector<double>::Constant(1, 0.8 * u(rng));
+      const Mat3<double> R = g.type == JointType::kRevolute
+                                 ? ModuleRotation(g, alpha)
+                                 : RandomPose(&rng, 0.5);
+      Vec3<double> omega(u(rng), u(rng), u(rng));
+      if (g.type == JointType::kRevolute) omega = {0.0, omega.y(), 0.0};
+      const double h = 1e-6;
+      const auto turned = [&](double t) {
+        return Mat3<double>(
+            Eigen::AngleAxisd(omega.norm() * t, omega.normalized()) * R);
+      };
+      const CableVector<double> rate =
+          (CableLengths(g, turned(h)) - CableLengths(g, turned(-h))) / (2 * h);
+      const StructureMatrix<double> A = StructureAt(g, R);
+      const CableMask pos = BestPositionCables(A).mask;
+      const CableVector<double> implied = ImpliedCableRates(A, pos, rate);
+      EXPECT_LT((implied - rate).cwiseAbs().maxCoeff(),
+                1e-6 * rate.cwiseAbs().maxCoeff())
+          << module << " " << trial;
+    }
+  }
+}
+
+// A choice without n cables, or a singular one, implies no motion.
+TEST(PositionCablesTest, ImpliedRatesOfNoChoiceAreZero) {
+  const ModuleGeometry<double> g =
+      generated::PrototypeArm<double>().module[kShoulder];
+  const Mat3<double> home = Mat3<double>::Identity();
+  const StructureMatrix<double> A = StructureAt(g, home);
+  const CableVector<double> rate = CableVector<double>::Ones(g.cables());
+  EXPECT_EQ(ImpliedCableRates(A, CableMask{0x03}, rate).cwiseAbs().maxCoeff(),
+            0.0);
 }
 
 }  // namespace

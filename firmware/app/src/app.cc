@@ -294,6 +294,7 @@ void App::Housekeeping(uint64_t /*now_us*/, uint32_t /*period_us*/) {
   if (!controller_.configured()) return;
   controller_.EstimatePose();
   WritePoseTelemetry(controller_.measurement(), &values());
+  WriteDistributionTelemetry(controller_, &values());
 }
 
 void App::Actuate(float dt) {

@@ -28,6 +28,46 @@ void CableLoop::Reset() {
     length_integral_[i] = 0.0f;
     tension_integral_[i] = 0.0f;
   }
+  position_mask_ = 0;
+}
+
+float CableLoop::PositionCable(int i, float e, float e_integrated, float wind,
+                               float ref_wind, float feedforward,
+                               bool integral_in_push, float dt,
+                               CableLoopOutput* out) {
+  float push = gains_.position_kp * e;
+  if (integral_in_push) push += gains_.position_ki * length_integral_[i];
+  const bool governed = (wind >= max_speed_ && push > 0.0f) ||
+                        (wind <= -max_speed_ && push < 0.0f);
+  if (governed) push = 0.0f;
+  out->speed_limited = out->speed_limited || governed;
+  const float t_ff = core::Clamp(feedforward, min_tension_, max_tension_);
+  const float t_wanted = t_ff + push + gains_.position_kd * (ref_wind - wind);
+  const float t = core::Clamp(t_wanted, min_tension_, max_tension_);
+  out->tension_limited = out->tension_limited || t != t_wanted;
+  length_integral_[i] =
+      Integrate(length_integral_[i], e_integrated, dt, t < t_wanted || governed,
+                t > t_wanted || governed);
+  return t;
+}
+
+float CableLoop::TensionCable(int i, float sp, float measured, float wind,
+                              float base_wind, float dt, CableLoopOutput* out) {
+  sp = core::Clamp(sp, min_tension_, max_tension_);
+  const float err = sp - measured;
+  float t_wanted = sp + gains_.tension_kp * err +
+                   gains_.tension_ki * tension_integral_[i] -
+                   gains_.position_kd * (wind - base_wind);
+  if (wind > max_speed_ || wind < -max_speed_) {
+    const float over = wind > 0.0f ? wind - max_speed_ : wind + max_speed_;
+    t_wanted -= gains_.position_kd * over;
+    out->speed_limited = true;
+  }
+  const float t = core::Clamp(t_wanted, min_tension_, max_tension_);
+  out->tension_limited = out->tension_limited || t != t_wanted;
+  tension_integral_[i] =
+      Integrate(tension_integral_[i], err, dt, t<t_wanted, t> t_wanted);
+  return t;
 }
 
 CableLoopOutput CableLoop::Position(const core::CableVector<float>& length,
@@ -38,29 +78,17 @@ CableLoopOutput CableLoop::Position(const core::CableVector<float>& length,
                                     const CableProjector& null_projector,
                                     float dt) {
   const int m = static_cast<int>(length.size());
-  const float kd = gains_.position_kd;
   const core::CableVector<float> error = length - ref_length;
   const core::CableVector<float> motion_error = error - null_projector * error;
   CableLoopOutput out;
   out.tension.resize(m);
   for (int i = 0; i < m; ++i) {
     const float e = taking_up_ ? motion_error(i) : error(i);
-    const float wind = -rate(i);
-    float push =
-        gains_.position_kp * e + gains_.position_ki * length_integral_[i];
-    const bool governed = (wind >= max_speed_ && push > 0.0f) ||
-                          (wind <= -max_speed_ && push < 0.0f);
-    if (governed) push = 0.0f;
-    out.speed_limited = out.speed_limited || governed;
-    const float t_ff = core::Clamp(feedforward(i), min_tension_, max_tension_);
-    const float t_wanted = t_ff + push + kd * (-ref_rate(i) - wind);
-    const float t = core::Clamp(t_wanted, min_tension_, max_tension_);
-    out.tension_limited = out.tension_limited || t != t_wanted;
-    length_integral_[i] =
-        Integrate(length_integral_[i], motion_error(i), dt,
-                  t < t_wanted || governed, t > t_wanted || governed);
-    out.tension(i) = t;
+    out.tension(i) =
+        PositionCable(i, e, motion_error(i), -rate(i), -ref_rate(i),
+                      feedforward(i), true, dt, &out);
   }
+  position_mask_ = static_cast<core::CableMask>((1u << m) - 1u);
   return out;
 }
 
@@ -72,24 +100,57 @@ CableLoopOutput CableLoop::Tension(const core::CableVector<float>& tension,
   CableLoopOutput out;
   out.tension.resize(m);
   for (int i = 0; i < m; ++i) {
-    const float sp = core::Clamp(setpoint(i), min_tension_, max_tension_);
-    const float err = sp - tension(i);
-    const float wind = -rate(i);
-    float t_wanted = sp + gains_.tension_kp * err +
-                     gains_.tension_ki * tension_integral_[i] -
-                     gains_.position_kd * wind;
-    if (wind > max_speed_ || wind < -max_speed_) {
-      const float over = wind > 0.0f ? wind - max_speed_ : wind + max_speed_;
-      t_wanted -= gains_.position_kd * over;
-      out.speed_limited = true;
-    }
-    const float t = core::Clamp(t_wanted, min_tension_, max_tension_);
-    out.tension_limited = out.tension_limited || t != t_wanted;
-    tension_integral_[i] =
-        Integrate(tension_integral_[i], err, dt, t<t_wanted, t> t_wanted);
-    out.tension(i) = t;
+    out.tension(i) =
+        TensionCable(i, setpoint(i), tension(i), -rate(i), 0.0f, dt, &out);
   }
+  position_mask_ = 0;
   return out;
+}
+
+CableLoopOutput CableLoop::Hybrid(const core::CableVector<float>& length,
+                                  const core::CableVector<float>& rate,
+                                  const core::CableVector<float>& tension,
+                                  const core::CableVector<float>& ref_length,
+                                  const core::CableVector<float>& ref_rate,
+                                  const core::CableVector<float>& optimum,
+                                  const core::CableVector<float>& rigid_rate,
+                                  const CableProjector& null_projector,
+                                  core::CableMask position, bool integrate,
+                                  float dt) {
+  const int m = static_cast<int>(length.size());
+  const core::CableVector<float> error = length - ref_length;
+  const core::CableVector<float> motion_error = error - null_projector * error;
+  CableLoopOutput out;
+  out.tension.resize(m);
+  const unsigned changed = static_cast<unsigned>(position ^ position_mask_);
+  for (int i = 0; i < m; ++i) {
+    if (changed & (1u << i)) {
+      length_integral_[i] = 0.0f;
+      tension_integral_[i] = 0.0f;
+    }
+    if (position & (1u << i)) {
+      const float e = motion_error(i);
+      const float integral = length_integral_[i];
+      out.tension(i) = PositionCable(i, e, e, -rate(i), -ref_rate(i),
+                                     optimum(i), false, dt, &out);
+      if (!integrate) length_integral_[i] = integral;
+    } else {
+      out.tension(i) = TensionCable(i, optimum(i), tension(i), -rate(i),
+                                    -rigid_rate(i), dt, &out);
+    }
+  }
+  position_mask_ = position;
+  return out;
+}
+
+core::CableVector<float> CableLoop::IntegralTensions(int m) const {
+  core::CableVector<float> t = core::CableVector<float>::Zero(m);
+  for (int i = 0; i < m; ++i) {
+    if ((position_mask_ >> i) & 1u) {
+      t(i) = gains_.position_ki * length_integral_[i];
+    }
+  }
+  return t;
 }
 
 }  // namespace cdra::app

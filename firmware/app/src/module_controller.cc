@@ -25,6 +25,7 @@ void ModuleController::Configure(const Parameters& p,
   if (home_cables_ != m) SetHome(encoders);
   tension_target_ = core::CableVector<float>::Zero(m);
   following_ = core::CableVector<float>::Zero(m);
+  wrench_ = core::WrenchVector<float>::Zero(p.dof());
   feedforward_ = core::CableVector<float>::Zero(m);
   m_ = ModuleMeasurement{};
   m_.length = HomeLengths(p);
@@ -38,6 +39,8 @@ void ModuleController::Configure(const Parameters& p,
   hold_ = false;
   take_up_.Stop();
   feasible_ = false;
+  selector_.Reset();
+  hybrid_now_ = false;
   for (core::TensionBound& b : active_set_) b = core::TensionBound::kFree;
   configured_ = true;
 }
@@ -89,6 +92,7 @@ void ModuleController::Engage(Mode mode) {
 
 void ModuleController::EngageReference() {
   loop_.Reset();
+  selector_.Reset();
   following_.setZero();
   if (mode_ == Mode::kJointAngles) {
     EstimatePose();
@@ -170,7 +174,9 @@ void ModuleController::SetTensionTarget(const core::CableVector<float>& t) {
 void ModuleController::UpdateFeedforward() {
   const int m = params_.cables();
   const float level = params_.distribution.lower_level_n;
+  const bool was_feasible = feasible_;
   feasible_ = false;
+  carrying_ = false;
   // The reference pose where there is one (mode -1), else the measured one;
   // with neither, no balance is known: uniform levels, integrate all.
   core::Mat3<float> R;
@@ -183,20 +189,53 @@ void ModuleController::UpdateFeedforward() {
   } else {
     null_projector_ = CableProjector::Zero(m, m);
     feedforward_ = core::CableVector<float>::Constant(m, level);
+    wrench_ = core::WrenchVector<float>::Zero(params_.dof());
     return;
   }
-  const core::StructureMatrix<float> A =
-      core::Structure(geometry_, core::ComputeCables(geometry_, R));
+  structure_ = core::Structure(geometry_, core::ComputeCables(geometry_, R));
+  const core::StructureMatrix<float>& A = structure_;
   null_projector_ = NullProjector(A);
+  // Under the hybrid law the position cables' integral action is the
+  // estimate of the wrench to carry (cable_loop.h): the optimum shares it
+  // among all the cables instead of leaving it to the n position cables,
+  // which could only carry it down to T_min.
+  wrench_ = hybrid_now_ ? (A * loop_.IntegralTensions(m)).eval()
+                        : core::WrenchVector<float>::Zero(params_.dof());
   const core::TensionSolution<float> optimum = core::MinimumNormTensions(
-      A, core::WrenchVector<float>::Zero(params_.dof()).eval(), level,
-      loop_.max_tension(), active_set_);
-  feasible_ = optimum.status == core::TensionStatus::kOptimal;
-  if (feasible_) {
+      A, wrench_, level, loop_.max_tension(), active_set_);
+  if (optimum.status == core::TensionStatus::kOptimal) {
+    feasible_ = true;
+    carrying_ = true;
     for (int i = 0; i < m; ++i) active_set_[i] = optimum.bound[i];
+    feedforward_ = optimum.tensions;
+  } else if (hybrid_now_ && was_feasible) {
+    // The estimated wrench grew past what the cables can carry: keep the
+    // last optimum and stop the integral action there (anti-windup).
+    feasible_ = true;
+  } else {
+    feedforward_ = core::CableVector<float>::Constant(m, level);
   }
-  feedforward_ = feasible_ ? optimum.tensions
-                           : core::CableVector<float>::Constant(m, level);
+  if (params_.distribution.law == ControlLaw::kHybrid) {
+    conditioning_ = static_cast<float>(selector_.Update(A).conditioning);
+  }
+}
+
+core::CableVector<float> ModuleController::RigidRates(
+    core::CableMask position) const {
+  // At the measured pose: on a fast move the platform lags the reference
+  // by tens of degrees, and the reference's A would map the position
+  // cables' rates to the wrong motion.
+  if (!m_.pose_known) {
+    return core::ImpliedCableRates(structure_, position, m_.rate);
+  }
+  const core::StructureMatrix<float> A =
+      core::Structure(geometry_, core::ComputeCables(geometry_, m_.rotation));
+  return core::ImpliedCableRates(A, position, m_.rate);
+}
+
+bool ModuleController::HybridNow() const {
+  return params_.distribution.law == ControlLaw::kHybrid && feasible_ &&
+         !take_up_.active() && conditioning_ > 0.0f;
 }
 
 void ModuleController::Drive(float dt, hal::Motors& motors) {
@@ -204,10 +243,20 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
   if (position_control()) {
     following_ = m_.length - setpoint_.lengths();
     UpdateFeedforward();
+    hybrid_now_ = HybridNow();
     loop_.set_taking_up(take_up_.active());
-    out_ = loop_.Position(m_.length, m_.rate, setpoint_.lengths(),
-                          setpoint_.rates(), feedforward_, null_projector_, dt);
+    if (hybrid_now_) {
+      const core::CableMask position = selector_.current().mask;
+      out_ = loop_.Hybrid(m_.length, m_.rate, m_.tension, setpoint_.lengths(),
+                          setpoint_.rates(), feedforward_, RigidRates(position),
+                          null_projector_, position, carrying_, dt);
+    } else {
+      out_ =
+          loop_.Position(m_.length, m_.rate, setpoint_.lengths(),
+                         setpoint_.rates(), feedforward_, null_projector_, dt);
+    }
   } else {
+    hybrid_now_ = false;
     following_.setZero();
     out_ = loop_.Tension(m_.tension, m_.rate, tension_target_, dt);
   }
@@ -217,6 +266,12 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
   if (take_up_.Step(m_.tension, m_.rate, loop_.min_tension(), dt)) {
     FinishTakeUp();
   }
+}
+
+core::CableMask ModuleController::position_cables() const {
+  if (!position_control()) return 0;
+  if (hybrid_now_) return selector_.current().mask;
+  return static_cast<core::CableMask>((1u << params_.cables()) - 1u);
 }
 
 bool ModuleController::target_reached() const {

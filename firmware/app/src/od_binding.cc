@@ -53,7 +53,8 @@ Parameters ReadParameters(const od::Storage& v) {
   p.limits = {l.minimum_tension, l.maximum_tension, l.following_error_window,
               l.fk_residual_limit};
   const od::TensionDistribution& d = v.tension_distribution;
-  p.distribution = {d.lower_tension_level};
+  p.distribution = {d.lower_tension_level,
+                    static_cast<ControlLaw>(d.control_law)};
   return p;
 }
 
@@ -115,6 +116,11 @@ void WritePoseTelemetry(const ModuleMeasurement& m, od::Storage* v) {
     v->joint_angle[k] = used ? ToInt16(m.joints(k), kAngleUnitRad) : 0;
   }
   v->fk_residual = m.fk_ran ? ToUint16(m.fk_residual, kLengthUnitMm) : 0;
+}
+
+void WriteDistributionTelemetry(const ModuleController& c, od::Storage* v) {
+  v->position_cables = c.position_cables();
+  v->position_conditioning = c.conditioning();
 }
 
 }  // namespace cdra::app

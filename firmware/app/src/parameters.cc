@@ -79,7 +79,10 @@ ParamError CheckLimits(const LimitParams& l, float rating) {
 
 ParamError CheckDistribution(const DistributionParams& d, float min_tension,
                              float max_tension) {
-  const bool ok = Finite(d.lower_level_n) && d.lower_level_n >= min_tension &&
+  const bool law =
+      d.law == ControlLaw::kHybrid || d.law == ControlLaw::kPosition;
+  const bool ok = law && Finite(d.lower_level_n) &&
+                  d.lower_level_n >= min_tension &&
                   d.lower_level_n < max_tension;
   return ok ? ParamError::kOk : ParamError::kDistribution;
 }

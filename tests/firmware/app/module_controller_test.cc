@@ -553,5 +553,90 @@ TEST(ModuleController, SensingConvertsCountsAndVolts) {
   EXPECT_NEAR(c.measurement().tension(1), 10.0f, 1e-4f);
 }
 
+// The hybrid law (§5.3.1, 0x2070 sub 2 = 0) with the stiffer position
+// loops it needs (position Kp 20 N/mm, Kd 0.3 N s/mm, tension Kp 0.3): n
+// position cables hold the pose against the constant tensions of the other
+// m - n, so a soft position loop (Kp 5) lets the force cables' tensions,
+// which do not follow a pose error, push the wrist over into another pose.
+Parameters HybridParameters(uint8_t node) {
+  Parameters p = FactoryParameters(node);
+  p.distribution.law = ControlLaw::kHybrid;
+  p.loop.position_kp = 20.0f;
+  p.loop.position_kd = 0.3f;
+  p.loop.tension_kp = 0.3f;
+  return p;
+}
+
+class HybridLaw : public ::testing::TestWithParam<int> {};
+
+// Each module reaches its target under the hybrid law: n cables on
+// position (readable as 0x2204) with N_force well conditioned (0x2205), the
+// other m - n at their optimal tensions within 10 %, every command within
+// [T_min, T_max], the platform within 3 degrees (a PD, as above).
+TEST_P(HybridLaw, EachModuleReachesItsTarget) {
+  const Case cases[] = {
+      {testing::kShoulder, Joints({0.5f, 0.6f, 0.3f})},
+      {testing::kElbow, Joints({0.8f})},
+      {testing::kWrist, Joints({-1.0f, 0.5f, -0.4f})},
+  };
+  const Case& c = cases[GetParam()];
+  Rig rig(HybridParameters(c.node));
+  rig.controller.Engage(Mode::kJointAngles);
+  ASSERT_EQ(Target(rig.controller, c.target), SetpointResult::kAccepted);
+  rig.Run(4.0);
+  const ModuleController& mc = rig.controller;
+  const core::CableMask position = mc.position_cables();
+  EXPECT_EQ(core::CountCables(position), rig.p.dof());
+  EXPECT_GT(mc.conditioning(), 0.3f);
+  EXPECT_LT(JointDistance(rig.PlantJoints(), c.target), 3.0 * M_PI / 180);
+  EXPECT_GE(rig.min_command, rig.p.limits.min_tension_n);
+  EXPECT_LE(rig.max_command, rig.p.CommandMaxTension());
+  const core::CableVector<double> t = rig.plant.Tensions();
+  for (int i = 0; i < rig.p.cables(); ++i) {
+    if (position & (1u << i)) continue;
+    EXPECT_NEAR(t(i), mc.feedforward()(i), 0.1 * mc.feedforward()(i)) << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PrototypeModules, HybridLaw,
+                         ::testing::Values(0, 1, 2));
+
+// A load no model knows (2 N m on the elbow) is carried under the hybrid
+// law: the position cable's integral action becomes the wrench D the
+// optimum distributes (5.1), so the force cable takes its share and the
+// position cable is not left to carry it alone down to T_min. D converges
+// to the moment that balances the load, A t = D (§4.3), and the elbow
+// holds its target.
+TEST(HybridLawLoad, AnUnknownLoadBecomesTheWrenchTheOptimumCarries) {
+  Parameters p = HybridParameters(testing::kElbow);
+  p.loop.position_ki = 20.0f;
+  CablePlant::Config loaded;
+  loaded.load_nm = core::Vec3<double>(0.0, 2.0, 0.0);
+  Rig rig(p);
+  rig.plant = CablePlant(p, loaded);
+  rig.controller.Engage(Mode::kJointAngles);
+  ASSERT_EQ(Target(rig.controller, Joints({0.6f})), SetpointResult::kAccepted);
+  rig.Run(6.0);
+  EXPECT_LT(JointDistance(rig.PlantJoints(), Joints({0.6f})), 0.5 * M_PI / 180);
+  EXPECT_EQ(core::CountCables(rig.controller.position_cables()), 1);
+  ASSERT_EQ(rig.controller.wrench().size(), 1);
+  EXPECT_NEAR(rig.controller.wrench()(0), -2000.0f, 100.0f);
+  EXPECT_TRUE(rig.controller.distribution_feasible());
+  EXPECT_GE(rig.min_command, p.limits.min_tension_n);
+}
+
+// The all-position law (the default, 0x2070 sub 2 = 1) has every cable on
+// position and reports no conditioning: there is no N_force to condition.
+TEST(HybridLawLoad, TheAllPositionLawKeepsEveryCableOnPosition) {
+  Rig rig(FactoryParameters(testing::kShoulder));
+  ASSERT_EQ(rig.p.distribution.law, ControlLaw::kPosition);
+  rig.controller.Engage(Mode::kJointAngles);
+  ASSERT_EQ(Target(rig.controller, Joints({0.3f, 0.2f, 0.1f})),
+            SetpointResult::kAccepted);
+  rig.Run(1.0);
+  EXPECT_EQ(rig.controller.position_cables(), 0x3f);
+  EXPECT_EQ(rig.controller.conditioning(), 0.0f);
+}
+
 }  // namespace
 }  // namespace cdra::app

@@ -35,13 +35,25 @@
 // motion (-kd w, the position loop's kd); overspeed = w - v_max (or
 // w + v_max) when |w| > v_max brakes a cable that runs away on top.
 //
-// The hybrid position-force law (§5.3.1), which mixes both kinds of cable
-// in one module, is the next step (docs/control.md).
+// Hybrid (§5.3.1, eqs 5.1-5.2): the n position cables run the position PID
+// above with their optimal tensions fed forward, and integrate their whole
+// error: n lengths fix the n DOF of the pose, so no stretch is left over to
+// misread. The m - n force cables run the tension PI on their optimal
+// tensions, damped not against their drum's own motion (-kd w, which would
+// drag on every move of the platform, and the position cables, only able to
+// lower their tensions to T_min, could not overcome it on a fast one) but
+// against its motion relative to the platform's: -kd (w - w_rigid), w_rigid
+// the winding rate the platform's motion gives the cable, from the position
+// cables' measured rates (position_cables.h, ImpliedCableRates). That is
+// the stretch rate of the cable, the drum-cable mode the damping is for.
+// A cable that changes kind (also from or to the all-position law) starts
+// with its integrators cleared.
 #ifndef CDRA_APP_CABLE_LOOP_H_
 #define CDRA_APP_CABLE_LOOP_H_
 
 #include "cdra/app/null_projector.h"
 #include "cdra/app/parameters.h"
+#include "cdra/core/position_cables.h"
 #include "cdra/core/types.h"
 
 namespace cdra::app {
@@ -79,15 +91,47 @@ class CableLoop {
                           const core::CableVector<float>& rate,
                           const core::CableVector<float>& setpoint, float dt);
 
+  // The hybrid law: the cables of `position` on position, the others on
+  // tension. `optimum` (N) is the position cables' feed-forward and the
+  // force cables' setpoint; `rigid_rate` (mm/s) the rates the platform's
+  // motion gives every cable; `null_projector` N at the reference pose. The
+  // position cables' integral action is not in their commands but in
+  // IntegralTensions, for the optimum; `integrate` false freezes it (the
+  // optimum could not carry more).
+  CableLoopOutput Hybrid(const core::CableVector<float>& length,
+                         const core::CableVector<float>& rate,
+                         const core::CableVector<float>& tension,
+                         const core::CableVector<float>& ref_length,
+                         const core::CableVector<float>& ref_rate,
+                         const core::CableVector<float>& optimum,
+                         const core::CableVector<float>& rigid_rate,
+                         const CableProjector& null_projector,
+                         core::CableMask position, bool integrate, float dt);
+  // The tensions (N) of the hybrid position cables' integral action, ki I,
+  // zero on the other cables: A times this is the moment they ask for, the
+  // estimate of the wrench the cables must carry that no model gives.
+  core::CableVector<float> IntegralTensions(int m) const;
+
   float min_tension() const { return min_tension_; }
   float max_tension() const { return max_tension_; }
 
  private:
+  // One cable's position PID: e pushes, e_integrated is integrated; wind
+  // and ref_wind are the measured and reference winding rates (mm/s).
+  float PositionCable(int i, float e, float e_integrated, float wind,
+                      float ref_wind, float feedforward, bool integral_in_push,
+                      float dt, CableLoopOutput* out);
+  // One cable's tension PI on setpoint sp (N), damping the winding rate
+  // wind - base_wind (mm/s).
+  float TensionCable(int i, float sp, float measured, float wind,
+                     float base_wind, float dt, CableLoopOutput* out);
+
   LoopParams gains_{};
   float max_speed_ = 0.0f;
   float min_tension_ = 0.0f;
   float max_tension_ = 0.0f;
   bool taking_up_ = false;
+  core::CableMask position_mask_ = 0;        // the last step's position cables
   float length_integral_[kMaxCables] = {};   // mm s
   float tension_integral_[kMaxCables] = {};  // N s
 };

@@ -5,13 +5,21 @@
 // motor torques.
 //
 // Modes (0x6060): -1 joint angles (IK and interpolation, setpoint.h), -2
-// cable lengths, -3 cable tensions (at the setpoints of 0x2102). In the
-// position modes every cable is under position control, with the optimal
-// tensions at the reference pose fed forward (tension_distribution.h): the
-// minimum-norm T = A# D + N lambda (5.1) with every cable within
-// [lower level (0x2070 sub 1), T_max], D the moment the cables must exert
-// (zero until the external wrench reaches the law). A pose without an
-// optimum (no tensions within the bounds balance D) is fed uniform levels.
+// cable lengths, -3 cable tensions (at the setpoints of 0x2102).
+//
+// The position modes share the work among the cables by the law of 0x2070
+// sub 2. Both start from the optimal tensions at the reference pose
+// (tension_distribution.h): the minimum-norm T = A# D + N lambda (5.1) with
+// every cable within [lower level (0x2070 sub 1), T_max], D the moment the
+// cables must exert. The hybrid law (§5.3.1, sub 2 = 0) keeps n cables on
+// position and the other m - n on tension at their optimal tensions, the
+// position cables chosen to keep N_force well conditioned
+// (position_cables.h), and D is the estimate its position cables' integral
+// action makes of the wrench to carry (cable_loop.h); the all-position law
+// (sub 2 = 1, the default) keeps every cable on position with the optimum
+// at D = 0 fed forward. Taking up the slack is always all-position
+// (take_up.h), and a pose without an optimum (no tensions within the bounds
+// balance D) falls back to all-position on uniform levels.
 #ifndef CDRA_APP_MODULE_CONTROLLER_H_
 #define CDRA_APP_MODULE_CONTROLLER_H_
 
@@ -24,6 +32,7 @@
 #include "cdra/app/setpoint.h"
 #include "cdra/app/take_up.h"
 #include "cdra/core/module.h"
+#include "cdra/core/position_cables.h"
 #include "cdra/core/tension_distribution.h"
 #include "cdra/core/types.h"
 #include "cdra/hal/hal.h"
@@ -128,6 +137,16 @@ class ModuleController {
   // when distribution_feasible().
   const core::CableVector<float>& feedforward() const { return feedforward_; }
   bool distribution_feasible() const { return feasible_; }
+  // D of the last optimum (N mm, the module's DOF entries): the moment the
+  // cables exert, the hybrid law's estimate of the wrench to carry.
+  const core::WrenchVector<float>& wrench() const { return wrench_; }
+  // The cables under position control in the last step (bit i: cable i): n
+  // of them under the hybrid law, all m under the all-position law or while
+  // taking up, none in mode -3.
+  core::CableMask position_cables() const;
+  // The conditioning of N_force for the hybrid law's choice, 0 to 1
+  // (position_cables.h); 0 when the last step was not hybrid.
+  float conditioning() const { return hybrid_now_ ? conditioning_ : 0.0f; }
   bool target_reached() const;
   bool limited() const;
 
@@ -141,8 +160,14 @@ class ModuleController {
   bool configured_ = false;
   int32_t home_counts_[kMaxCables] = {};
   int home_cables_ = 0;
-  // The optimal tensions and the null projector at the reference pose.
+  // The optimal tensions, the null projector and, under the hybrid law, the
+  // position cables at the reference pose.
   void UpdateFeedforward();
+  // Whether this step runs the hybrid law (after UpdateFeedforward).
+  bool HybridNow() const;
+  // The rates the platform's measured motion gives every cable, from the
+  // position cables' measured rates (position_cables.h).
+  core::CableVector<float> RigidRates(core::CableMask position) const;
   // The references from the measured state, the integrators cleared.
   void EngageReference();
   // The end of the take-up: the references again from the now taut cables,
@@ -161,7 +186,13 @@ class ModuleController {
   core::CableVector<float> following_;
   core::CableVector<float> feedforward_;
   CableProjector null_projector_;
+  core::StructureMatrix<float> structure_;  // A at the reference pose
   bool feasible_ = false;
+  bool carrying_ = false;  // this step's optimum carries wrench_
+  core::WrenchVector<float> wrench_;
+  core::PositionCableSelector selector_;
+  float conditioning_ = 0.0f;
+  bool hybrid_now_ = false;  // the last Drive ran the hybrid law
   // The last optimum's active set, tried first at the next step (the
   // reference moves little in 1 ms).
   core::TensionBound active_set_[core::kMaxCables] = {};

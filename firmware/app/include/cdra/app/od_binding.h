@@ -40,6 +40,8 @@ core::CableVector<float> TensionSetpoint(const od::Storage& v, int cables);
 void WriteCableTelemetry(const ModuleMeasurement& m, od::Storage* v);
 // 0x2202, 0x2203: joint angles and FK residual.
 void WritePoseTelemetry(const ModuleMeasurement& m, od::Storage* v);
+// 0x2204, 0x2205: the position cables and the conditioning of N_force.
+void WriteDistributionTelemetry(const ModuleController& c, od::Storage* v);
 
 // Scaled integers, saturating; NaN gives 0 (signed) or the maximum
 // (unsigned: an FK residual of "no pose").

@@ -95,6 +95,13 @@ struct LimitParams {
   float fk_residual_mm;
 };
 
+// 0x2070 sub 2: how the position modes share the work among the cables
+// (module_controller.h).
+enum class ControlLaw : uint8_t {
+  kHybrid = 0,    // §5.3.1: n cables on position, m - n on tension
+  kPosition = 1,  // every cable on position, the optimum fed forward
+};
+
 // 0x2070: the tension distribution of the position modes: the minimum-norm
 // tensions (§5.3.1) within [lower_level_n, CommandMaxTension()], the lower
 // level that of §4.4. It sits above T_min so that a position loop can lower
@@ -102,6 +109,7 @@ struct LimitParams {
 // cables no longer holds the platform.
 struct DistributionParams {
   float lower_level_n;
+  ControlLaw law;
 };
 
 struct Parameters {
@@ -135,7 +143,7 @@ enum class ParamError : uint8_t {
   kSensors,       // non-finite or zero gain, non-finite offset
   kLoop,          // a negative or non-finite gain
   kLimits,        // not 0 <= min < max, or non-positive windows
-  kDistribution,  // not T_min <= lower level < the command maximum
+  kDistribution,  // an unknown law, or not T_min <= level < the command max
 };
 
 const char* ToString(ParamError e);

@@ -25,6 +25,7 @@
 #define CDRA_CORE_POSITION_CABLES_H_
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <cstdint>
 
 #include "cdra/core/scalar.h"
@@ -75,6 +76,37 @@ T PositionConditioning(const StructureMatrix<T>& A, CableMask mask) {
   const T smallest = eig.eigenvalues()(0);
   using std::sqrt;
   return smallest > T(0) ? sqrt(smallest) : T(0);
+}
+
+// The cable rates a rigid platform's motion gives every cable, from the
+// measured rates of the position cables `mask` alone: with l_dot = J omega
+// and J = -A^T (4.2), the position rows give omega = J_pos^-1 l_dot_pos, so
+// l_dot = A^T A_pos^-T l_dot_pos (the position cables' own rates come back
+// unchanged). For the force cables this is -(N_pos N_force^-1)^T l_dot_pos:
+// the kinematic dual of the static map (5.2). All zeros when A_pos is
+// singular (conditioning 0: the choice fixes no pose).
+template <typename T>
+CableVector<T> ImpliedCableRates(const StructureMatrix<T>& A, CableMask mask,
+                                 const CableVector<T>& rate) {
+  using Square =
+      Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 3, 3>;
+  const int n = static_cast<int>(A.rows());
+  const int m = static_cast<int>(A.cols());
+  CableVector<T> implied = CableVector<T>::Zero(m);
+  if (CountCables(mask) != n) return implied;
+  Square a_pos_t(n, n);
+  JointVector<T> rate_pos(n);
+  for (int i = 0, j = 0; i < m; ++i) {
+    if (mask & (1u << i)) {
+      a_pos_t.row(j) = A.col(i).transpose();
+      rate_pos(j++) = rate(i);
+    }
+  }
+  const Eigen::FullPivLU<Square> lu(a_pos_t);
+  if (!lu.isInvertible()) return implied;
+  const JointVector<T> x = lu.solve(rate_pos);
+  implied = A.transpose() * x;
+  return implied;
 }
 
 struct PositionCableChoice {
