@@ -244,9 +244,187 @@ TYPED_TEST(TensionDistributionTest, AWarmStartGivesTheSameAnswer) {
   EXPECT_GT(warm_hits, 150);  // the active set rarely changes along a path
 }
 
-// The dual active-set method agrees with the exhaustive enumeration, optimum
-// for optimum and verdict for verdict, on every module of the arm over seeded
-// poses, moments (up to infeasible) and bounds.
+// The KKT conditions of the optimum, checked in T itself, in double, from A
+// (not from the lambda form the solver works in): A T = D; every cable
+// within [t_min, t_max] and a bound cable on its bound; multipliers of the
+// right sign and 0 on a free cable; and stationarity, T - c - nu in the row
+// space of A (its null-space part (I - A# A)(T - c - nu), 4.6, vanishes).
+template <typename T>
+void ExpectKkt(const StructureMatrix<T>& A, const WrenchVector<T>& D,
+               double t_min, double t_max, const CableVector<T>& c,
+               const TensionSolution<T>& s) {
+  const StructureMatrix<double> a = A.template cast<double>();
+  const int m = static_cast<int>(a.cols());
+  const CableVector<double> t = s.tensions.template cast<double>();
+  const CableVector<double> nu = s.multipliers.template cast<double>();
+  const WrenchVector<double> balance = a.lazyProduct(t);
+  for (int k = 0; k < a.rows(); ++k) {
+    EXPECT_NEAR(balance(k), static_cast<double>(D(k)),
+                Tol<T>() * (1.0 + Norm(D)));
+  }
+  const double tol = 10 * Tol<T>() * (1.0 + t_max);
+  int active = 0;
+  for (int i = 0; i < m; ++i) {
+    EXPECT_GE(t(i), t_min - tol) << i;
+    EXPECT_LE(t(i), t_max + tol) << i;
+    switch (s.bound[i]) {
+      case TensionBound::kFree:
+        EXPECT_EQ(nu(i), 0.0) << i;
+        break;
+      case TensionBound::kLower:
+        EXPECT_NEAR(t(i), t_min, tol) << i;
+        EXPECT_GE(nu(i), -tol) << i;
+        ++active;
+        break;
+      case TensionBound::kUpper:
+        EXPECT_NEAR(t(i), t_max, tol) << i;
+        EXPECT_LE(nu(i), tol) << i;
+        ++active;
+        break;
+    }
+  }
+  EXPECT_EQ(s.active, active);
+  const CableVector<double> g = t - c.template cast<double>() - nu;
+  const CableVector<double> null_part = HomogeneousTension(a, g);
+  EXPECT_LT(Norm(null_part), 10 * Tol<T>() * (1.0 + Norm(t)));
+}
+
+// The split of one call: Z orthonormal with A Z = 0, T_p = A# D (the
+// pseudo-inverse of 4.6, computed the other way) orthogonal to Z, and
+// lambda_0 = Z^T (c - T_p), on every module; a rank-deficient A is refused.
+TYPED_TEST(TensionDistributionTest,
+           TheProblemSplitsTIntoAOrthonormalNullBasis) {
+  using T = TypeParam;
+  const ArmGeometry<T> arm = generated::PrototypeArm<T>();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 30; ++trial) {
+    SCOPED_TRACE(trial);
+    const ModuleGeometry<T>& g = arm.module[trial % 3];
+    const int n = g.dof();
+    const int m = g.cables();
+    JointVector<T> q(n);
+    for (int k = 0; k < n; ++k) q(k) = T(0.7 * u(rng));
+    const StructureMatrix<T> A = StructureAt(g, ModuleRotation(g, q));
+    WrenchVector<T> D(n);
+    for (int k = 0; k < n; ++k) D(k) = T(3000.0 * u(rng));
+    CableVector<T> c(m);
+    for (int i = 0; i < m; ++i) c(i) = T(50.0 * (u(rng) + 1.0));
+    internal::TensionProblem<T> p;
+    ASSERT_TRUE(internal::MakeTensionProblem(A, D, T(5), T(200), c, &p));
+    ASSERT_EQ(p.m, m);
+    ASSERT_EQ(p.r, m - n);
+    const CableVector<T> tp = ParticularTension(A, D);
+    const double eps = Tol<T>();
+    for (int i = 0; i < m; ++i) {
+      EXPECT_NEAR(static_cast<double>(p.tp[i]), static_cast<double>(tp(i)),
+                  eps * (1.0 + Norm(tp)));
+    }
+    for (int a = 0; a < p.r; ++a) {
+      for (int b = 0; b < p.r; ++b) {
+        double dot = 0;
+        for (int i = 0; i < m; ++i) {
+          dot +=
+              static_cast<double>(p.z[i][a]) * static_cast<double>(p.z[i][b]);
+        }
+        EXPECT_NEAR(dot, a == b ? 1.0 : 0.0, eps);
+      }
+      double along_tp = 0;
+      double lambda0 = 0;
+      for (int i = 0; i < m; ++i) {
+        along_tp += static_cast<double>(p.z[i][a]) * static_cast<double>(tp(i));
+        lambda0 += static_cast<double>(p.z[i][a]) *
+                   static_cast<double>(c(i) - p.tp[i]);
+      }
+      EXPECT_NEAR(along_tp, 0.0, eps * (1.0 + Norm(tp)));
+      EXPECT_NEAR(static_cast<double>(p.lambda0[a]), lambda0,
+                  eps * (1.0 + Norm(c)));
+      for (int k = 0; k < n; ++k) {
+        double az = 0;
+        for (int i = 0; i < m; ++i) {
+          az += static_cast<double>(A(k, i)) * static_cast<double>(p.z[i][a]);
+        }
+        EXPECT_NEAR(az, 0.0,
+                    eps * static_cast<double>(A.cwiseAbs().maxCoeff()));
+      }
+    }
+    if (n == 3) {
+      StructureMatrix<T> dependent = A;
+      dependent.row(2) = A.row(0) - T(2) * A.row(1);
+      EXPECT_FALSE(
+          internal::MakeTensionProblem(dependent, D, T(5), T(200), c, &p));
+      EXPECT_EQ(MinimumNormTensions(dependent, D, T(5), T(200)).status,
+                TensionStatus::kSingular);
+    }
+  }
+}
+
+// The Farkas check of an infeasible verdict. §4.3.5(a) pose I under M_y =
+// 9370 N mm needs T_2 - T_1 = 9370 / 82.19 = 114 N > t_max - t_min = 95 N:
+// the rows T_1 >= t_min and T_2 <= t_max, weighted 1 and 1 (their null rows
+// cancel), prove it; the opposite pair, negative weights, or weights that
+// leave the null rows uncancelled with too small a margin to make up for it,
+// prove nothing. And on feasible shoulder problems no weights on any rows
+// ever pass the check.
+TYPED_TEST(TensionDistributionTest, TheFarkasCheckPassesOnlyWhatItProves) {
+  using T = TypeParam;
+  {
+    const StructureMatrix<T> A = StructureAt(OneDofExample<T>(), Ry<T>(T(0)));
+    internal::TensionProblem<T> p;
+    ASSERT_TRUE(
+        internal::MakeTensionProblem(A, Wrench<T>({9370.0}), T(5), T(100),
+                                     CableVector<T>::Zero(2).eval(), &p));
+    const int proof[2] = {0, 2 + 1};     // T_1 >= t_min, T_2 <= t_max
+    const int opposite[2] = {2 + 0, 1};  // T_1 <= t_max, T_2 >= t_min
+    const T ones[2] = {T(1), T(1)};
+    const T uneven[2] = {T(1), T(0.2)};
+    const T negative[2] = {T(-1), T(-1)};
+    EXPECT_TRUE(internal::FarkasCertifies(p, proof, ones, 2));
+    EXPECT_FALSE(internal::FarkasCertifies(p, opposite, ones, 2));
+    EXPECT_FALSE(internal::FarkasCertifies(p, proof, uneven, 2));
+    EXPECT_FALSE(internal::FarkasCertifies(p, opposite, negative, 2));
+    EXPECT_EQ(MinimumNormTensions(A, Wrench<T>({9370.0}), T(5), T(100)).status,
+              TensionStatus::kInfeasible);
+  }
+  const ModuleGeometry<T> g = generated::PrototypeArm<T>().module[kShoulder];
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> row(0, 2 * g.cables() - 1);
+  int feasible = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec3<T> q(T(0.5 * u(rng)), T(0.5 * u(rng) + 0.5), T(0.5 * u(rng)));
+    const StructureMatrix<T> A = StructureAt(g, TiltTorsionRotation(q));
+    const WrenchVector<T> D =
+        Wrench<T>({1500.0 * u(rng), 1500.0 * u(rng), 1500.0 * u(rng)});
+    if (MinimumNormTensions(A, D, T(24.5), T(200)).status !=
+        TensionStatus::kOptimal) {
+      continue;
+    }
+    ++feasible;
+    internal::TensionProblem<T> p;
+    ASSERT_TRUE(internal::MakeTensionProblem(
+        A, D, T(24.5), T(200), CableVector<T>::Zero(6).eval(), &p));
+    for (int k = 0; k < 200; ++k) {
+      int rows[4];
+      T y[4];
+      const int count = 1 + k % 4;
+      for (int j = 0; j < count; ++j) {
+        rows[j] = row(rng);
+        y[j] = T(u(rng) + 1.0);
+      }
+      EXPECT_FALSE(internal::FarkasCertifies(p, rows, y, count)) << trial;
+    }
+  }
+  EXPECT_GT(feasible, 20);
+}
+
+// The dual method agrees with the exhaustive enumeration, optimum for
+// optimum and verdict for verdict, on every module of the arm over seeded
+// poses, moments (up to infeasible), bounds and targets; it reaches the
+// verdict itself, without the fallback; every optimum meets the KKT
+// conditions checked in T; and the run-time-size path any module may take
+// gives the same answers as the compile-time one OptimalTensions takes for
+// the prototype's.
 TYPED_TEST(TensionDistributionTest, TheDualMethodAgreesWithTheEnumeration) {
   using T = TypeParam;
   const ArmGeometry<T> arm = generated::PrototypeArm<T>();
@@ -256,8 +434,10 @@ TYPED_TEST(TensionDistributionTest, TheDualMethodAgreesWithTheEnumeration) {
   int infeasible = 0;
   int dual_alone = 0;
   for (int trial = 0; trial < 600; ++trial) {
+    SCOPED_TRACE(trial);
     const ModuleGeometry<T>& g = arm.module[trial % 3];
     const int n = g.dof();
+    const int m = g.cables();
     JointVector<T> q(n);
     for (int k = 0; k < n; ++k) q(k) = T(0.7 * u(rng));
     const StructureMatrix<T> A = StructureAt(g, ModuleRotation(g, q));
@@ -266,39 +446,42 @@ TYPED_TEST(TensionDistributionTest, TheDualMethodAgreesWithTheEnumeration) {
     for (int k = 0; k < n; ++k) D(k) = T(scale * u(rng));
     const T t_min = T(5.0 + 20.0 * (u(rng) + 1.0));
     const T t_max = T(120.0 + 80.0 * (u(rng) + 1.0));
-    const TensionSolution<T> s = MinimumNormTensions(A, D, t_min, t_max);
-    const NullSpaceBasis<T> N = NullSpace(A);
-    const CableVector<T> tp = ParticularTension(A, D);
-    const T tol = T(4) * RelTol<T>() * (t_max + tp.cwiseAbs().maxCoeff());
+    // Every fifth trial aims at a level (§4.4), the rest at 0 (5.2).
+    const CableVector<T> c =
+        CableVector<T>::Constant(m, trial % 5 == 0 ? T(60) : T(0));
+    const TensionSolution<T> s = OptimalTensions(A, D, t_min, t_max, c);
+    const TensionSolution<T> generic =
+        internal::SolveTensions<0, 0>(A, D, t_min, t_max, c, nullptr);
+    ASSERT_EQ(generic.status, s.status);
+    internal::TensionProblem<T> p;
+    ASSERT_TRUE(internal::MakeTensionProblem(A, D, t_min, t_max, c, &p));
     TensionSolution<T> e;
-    internal::EnumerateActiveSets(
-        N, tp, CableVector<T>::Zero(g.cables()).eval(), t_min, t_max, tol, &e);
-    ASSERT_EQ(s.status, e.status) << trial;
-    // The dual method reaches the verdict itself, without the fallback.
+    internal::EnumerateActiveSets(p, &e);
+    ASSERT_EQ(s.status, e.status);
     TensionBound bound[kMaxCables];
-    const TensionStatus dual =
-        internal::DualActiveSet(N, tp, CableVector<T>::Zero(g.cables()).eval(),
-                                t_min, t_max, tol, bound);
+    const TensionStatus dual = internal::DualActiveSet(p, bound);
     TensionSolution<T> certified;
     dual_alone +=
         dual == e.status && (dual != TensionStatus::kOptimal ||
-                             internal::CertifyActiveSet(
-                                 N, tp, CableVector<T>::Zero(g.cables()).eval(),
-                                 bound, t_min, t_max, tol, &certified));
+                             internal::CertifyActiveSet(p, bound, &certified));
     if (s.status != TensionStatus::kOptimal) {
       ++infeasible;
       continue;
     }
     ++optimal;
-    for (int i = 0; i < g.cables(); ++i) {
+    for (int i = 0; i < m; ++i) {
       EXPECT_NEAR(static_cast<double>(s.tensions(i)),
-                  static_cast<double>(e.tensions(i)), 100 * Tol<T>())
-          << trial;
+                  static_cast<double>(e.tensions(i)), 100 * Tol<T>());
+      EXPECT_NEAR(static_cast<double>(generic.tensions(i)),
+                  static_cast<double>(s.tensions(i)), Tol<T>());
+      EXPECT_EQ(generic.bound[i], s.bound[i]);
     }
+    ExpectKkt(A, D, static_cast<double>(t_min), static_cast<double>(t_max), c,
+              s);
   }
   EXPECT_GT(optimal, 200);
   EXPECT_GT(infeasible, 50);
-  EXPECT_GE(dual_alone, 594) << "of 600";
+  EXPECT_GE(dual_alone, 597) << "of 600";
 }
 
 }  // namespace

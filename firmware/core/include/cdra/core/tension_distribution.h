@@ -11,17 +11,24 @@
 // heuristic: a strictly convex QP in r unknowns has its optimum at a KKT
 // point whose active rows can be taken linearly independent, so at most r
 // (Caratheodory on the multipliers). An active set is the optimum when its
-// KKT system gives a primal-feasible point with multipliers of the right
-// sign (unique: the objective is strictly convex in lambda); that check is
-// the certificate, returned with the solution. The active set is found by,
-// in order: the caller's warm start (the last step's set along a path), the
-// dual active-set method of Goldfarb and Idnani (a few r x r solves), and,
-// should that give up, every assignment of at most r cables to a bound,
-// fewest first (with m = 6, r = 3: 1 + 12 + 60 + 160 = 233 of them).
+// KKT system gives a primal-feasible point, on the bounds it names, with
+// multipliers of the right sign (unique: the objective is strictly convex in
+// lambda); that check is the certificate, returned with the solution. The
+// active set is found by, in order: the caller's warm start (the last step's
+// set along a path), the dual active-set method of Goldfarb and Idnani (a
+// few rank-one updates of an r x r factorisation), and, should that give up,
+// every assignment of at most r cables to a bound, fewest first (with m = 6,
+// r = 3: 1 + 12 + 60 + 160 = 233 of them).
+//
+// Everything works on one factorisation per call: a Householder QR of A^T
+// gives both A# D and an orthonormal null basis Z (A Z = 0, Z^T Z = I), in
+// which the objective is 1/2 |lambda - lambda_0|^2: every KKT system is then
+// a projection, solved by Gram-Schmidt on at most r rows of Z. Plain arrays
+// of fixed capacity, no Eigen temporaries: a call is a few hundred flops.
 #ifndef CDRA_CORE_TENSION_DISTRIBUTION_H_
 #define CDRA_CORE_TENSION_DISTRIBUTION_H_
 
-#include <Eigen/LU>
+#include <cmath>
 
 #include "cdra/core/null_space.h"
 #include "cdra/core/scalar.h"
@@ -47,53 +54,143 @@ struct TensionSolution {
   // on a lower bound, <= 0 on an upper one, 0 for a free cable.
   CableVector<T> multipliers;
   int active = 0;  // cables on a bound
-  // The certificate: the largest bound violation of any cable (N) and the
-  // largest multiplier of the wrong sign, both <= the tolerance used.
+  // The certificate: the largest bound violation of any cable or distance of
+  // a bound cable from its bound (N), and the largest multiplier of the wrong
+  // sign, both <= the tolerance used.
   T max_violation = T(0);
   T max_wrong_sign = T(0);
 };
 
 namespace internal {
 
-// The KKT system of an active set: r = m - n unknowns and up to r bound rows.
-inline constexpr int kMaxKkt = 2 * kMaxCables;
+// The problem of one call in lambda: T = T_p + Z lambda with T_p = A# D (the
+// particular solution of 4.6) and Z an orthonormal null basis of A (the
+// homogeneous part of 4.8, 5.1), so that |T - c|^2 = |lambda - lambda_0|^2 +
+// const with lambda_0 = Z^T (c - T_p). Cable i's bounds are the rows
+// t_min <= T_p,i + z_i lambda <= t_max, z_i its row of Z.
 template <typename T>
-using KktVector =
-    Eigen::Matrix<T, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxKkt, 1>;
+struct TensionProblem {
+  int m = 0;
+  int r = 0;
+  T z[kMaxCables][kMaxCables];  // z[i][k]: row i of Z, m x r
+  T tp[kMaxCables];             // T_p, m
+  T lambda0[kMaxCables];        // lambda_0, r
+  T t_min = T(0);
+  T t_max = T(0);
+  T tol = T(0);  // on bounds and multipliers (N)
+};
 
-// One active set: the KKT system
-//   [ Q   -N_S^T ] [lambda]   [ -g  ]
-//   [ N_S   0    ] [  nu  ] = [ b_S ]
-// with Q = N^T N, g = N^T (T_p - c), N_S the rows of the bound cables and b_S
-// their bounds less T_p. False when those rows are dependent.
-template <typename T>
-bool SolveActiveSet(const NullSpaceBasis<T>& N, const CableVector<T>& tp,
-                    const CableVector<T>& c, const TensionBound* bound, T t_min,
-                    T t_max, KktVector<T>* lambda_nu) {
-  using Kkt = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
-                            kMaxKkt, kMaxKkt>;
-  const int m = static_cast<int>(N.rows());
-  const int r = static_cast<int>(N.cols());
-  int rows[kMaxCables];
-  int k = 0;
+// Fills `p` for the wrench D at the pose of A; false when rank A < n.
+// Householder QR with column pivoting of A^T: A^T P = Q R, Q = [Q_1 Q_2]
+// with Q_1 m x n. Then A# D = Q_1 R^-T P^T D (A A^T = P R^T R P^T) and
+// Z = Q_2. The rank test is that of the row echelon form NullSpace uses: a
+// remaining column below RelTol of A's largest row.
+//
+// Here and below, kM and kR (kN) > 0 fix m and r (n) at compile time, for the
+// prototype's modules (OptimalTensions picks them): the loops unroll, which
+// halves the instructions of a call; 0 takes them from the input.
+template <int kM = 0, int kN = 0, typename T>
+bool MakeTensionProblem(const StructureMatrix<T>& A, const WrenchVector<T>& D,
+                        T t_min, T t_max, const CableVector<T>& c,
+                        TensionProblem<T>* p) {
+  using std::abs;
+  using std::sqrt;
+  const int n = kN > 0 ? kN : static_cast<int>(A.rows());
+  const int m = kM > 0 ? kM : static_cast<int>(A.cols());
+  // h[k]: column k of A^T, becoming R above the diagonal and the Householder
+  // vector of step k from the diagonal down.
+  T h[3][kMaxCables];
+  T diag[3];
+  T beta[3];
+  int perm[3];
+  T largest = T(0);
+  for (int k = 0; k < n; ++k) {
+    perm[k] = k;
+    T sum = T(0);
+    for (int i = 0; i < m; ++i) {
+      h[k][i] = A(k, i);
+      sum += h[k][i] * h[k][i];
+    }
+    if (Value(sum) > Value(largest)) largest = sum;
+  }
+  const T rank_tol = RelTol<T>() * RelTol<T>() * largest;
+  for (int k = 0; k < n; ++k) {
+    int best = k;
+    T best_norm2 = T(-1);
+    for (int j = k; j < n; ++j) {
+      T sum = T(0);
+      for (int i = k; i < m; ++i) sum += h[j][i] * h[j][i];
+      if (Value(sum) > Value(best_norm2)) best_norm2 = sum, best = j;
+    }
+    if (!(Value(best_norm2) > Value(rank_tol))) return false;
+    if (best != k) {
+      for (int i = 0; i < m; ++i) {
+        const T t = h[k][i];
+        h[k][i] = h[best][i];
+        h[best][i] = t;
+      }
+      const int t = perm[k];
+      perm[k] = perm[best];
+      perm[best] = t;
+    }
+    // v = x - alpha e_k with alpha of the sign opposite to x_k (no
+    // cancellation); H = I - beta v v^T, v^T v = 2 |x| (|x| + |x_k|).
+    const T norm = sqrt(best_norm2);
+    const T alpha = Value(h[k][k]) < T(0) ? norm : -norm;
+    beta[k] = T(1) / (norm * (norm + abs(h[k][k])));
+    h[k][k] -= alpha;
+    diag[k] = alpha;
+    for (int j = k + 1; j < n; ++j) {
+      T dot = T(0);
+      for (int i = k; i < m; ++i) dot += h[k][i] * h[j][i];
+      dot *= beta[k];
+      for (int i = k; i < m; ++i) h[j][i] -= dot * h[k][i];
+    }
+  }
+  // X = Q [y, e_n, ..., e_{m-1}] with R^T y = P^T D (R_jk = h[k][j] for
+  // j < k): its first column is T_p, the others Z. Q = H_0 ... H_{n-1}, one
+  // reflection at a time on all r + 1 columns together (independent sums).
+  const int r = m - n;
+  T x[kMaxCables][kMaxCables + 1];  // x[i][col]
   for (int i = 0; i < m; ++i) {
-    if (bound[i] != TensionBound::kFree) rows[k++] = i;
+    for (int col = 0; col <= r; ++col) x[i][col] = T(0);
   }
-  Kkt kkt = Kkt::Zero(r + k, r + k);
-  KktVector<T> rhs = KktVector<T>::Zero(r + k);
-  kkt.topLeftCorner(r, r) = N.transpose().lazyProduct(N);
-  const CableVector<T> offset = tp - c;
-  rhs.head(r) = -N.transpose().lazyProduct(offset);
-  for (int j = 0; j < k; ++j) {
-    const int i = rows[j];
-    kkt.block(r + j, 0, 1, r) = N.row(i);
-    kkt.block(0, r + j, r, 1) = -N.row(i).transpose();
-    const T limit = bound[i] == TensionBound::kLower ? t_min : t_max;
-    rhs(r + j) = limit - tp(i);
+  for (int k = 0; k < n; ++k) {
+    T sum = D(perm[k]);
+    for (int j = 0; j < k; ++j) sum -= h[k][j] * x[j][0];
+    x[k][0] = sum / diag[k];
   }
-  const Eigen::FullPivLU<Kkt> lu(kkt);
-  if (!lu.isInvertible()) return false;
-  *lambda_nu = lu.solve(rhs);
+  for (int q = 0; q < r; ++q) x[n + q][q + 1] = T(1);
+  for (int k = n - 1; k >= 0; --k) {
+    T dot[kMaxCables + 1];
+    for (int col = 0; col <= r; ++col) dot[col] = T(0);
+    for (int i = k; i < m; ++i) {
+      for (int col = 0; col <= r; ++col) dot[col] += h[k][i] * x[i][col];
+    }
+    for (int col = 0; col <= r; ++col) dot[col] *= beta[k];
+    for (int i = k; i < m; ++i) {
+      for (int col = 0; col <= r; ++col) x[i][col] -= dot[col] * h[k][i];
+    }
+  }
+  p->m = m;
+  p->r = r;
+  for (int q = 0; q < r; ++q) p->lambda0[q] = T(0);
+  for (int i = 0; i < m; ++i) {
+    p->tp[i] = x[i][0];
+    const T offset = c(i) - x[i][0];
+    for (int q = 0; q < r; ++q) {
+      p->z[i][q] = x[i][q + 1];
+      p->lambda0[q] += x[i][q + 1] * offset;
+    }
+  }
+  p->t_min = t_min;
+  p->t_max = t_max;
+  T tp_max = T(0);
+  for (int i = 0; i < m; ++i) {
+    if (Value(abs(p->tp[i])) > Value(tp_max)) tp_max = abs(p->tp[i]);
+  }
+  const T scale = t_max > T(1) ? t_max : T(1);
+  p->tol = T(4) * RelTol<T>() * (scale + tp_max);
   return true;
 }
 
@@ -114,45 +211,111 @@ inline bool NextAssignment(int m, int k, TensionBound* bound) {
   }
 }
 
-// How many of the m cables of `bound` are on a bound.
-inline int BoundCount(int m, const TensionBound* bound) {
-  int k = 0;
-  for (int i = 0; i < m; ++i) k += bound[i] != TensionBound::kFree;
-  return k;
-}
-
 // Whether the active set `bound` gives the certified optimum; if so, fills
-// `s`.
-template <typename T>
-bool CertifyActiveSet(const NullSpaceBasis<T>& N, const CableVector<T>& tp,
-                      const CableVector<T>& c, const TensionBound* bound,
-                      T t_min, T t_max, T tol, TensionSolution<T>* s) {
-  const int m = static_cast<int>(N.rows());
-  const int r = static_cast<int>(N.cols());
-  KktVector<T> x;
-  if (!SolveActiveSet(N, tp, c, bound, t_min, t_max, &x)) return false;
-  const CableVector<T> t = tp + N.lazyProduct(x.head(r));
+// `s`. Its KKT point is the projection of lambda_0 onto the rows S of the
+// bound cables, z_i lambda = b_i (b_i = bound - T_p,i):
+//   lambda = lambda_0 + Z_S^T nu,  Z_S Z_S^T nu = b_S - Z_S lambda_0,
+// solved through Z_S^T = Q R (Gram-Schmidt, reorthogonalised once: Q is
+// orthonormal to rounding, so lambda = lambda_0 + Q R^-T (b_S - Z_S lambda_0)
+// meets its rows to rounding however close they are to dependent); rows
+// dependent to RelTol: false. Then checked: every cable within its bounds,
+// the bound cables on them, and the multipliers nu of the right sign.
+template <int kM = 0, int kR = 0, typename T>
+bool CertifyActiveSet(const TensionProblem<T>& p, const TensionBound* bound,
+                      TensionSolution<T>* s) {
+  using std::sqrt;
+  const int m = kM > 0 ? kM : p.m;
+  const int r = kR > 0 ? kR : p.r;
+  int rows[kMaxCables] = {};
+  int k = 0;
+  for (int i = 0; i < m; ++i) {
+    if (bound[i] != TensionBound::kFree) rows[k++] = i;
+  }
+  if (k > r) return false;       // more than r rows of Z are dependent
+  T q[kMaxCables][kMaxCables];   // q[j]: column j of Q, r x k
+  T rr[kMaxCables][kMaxCables];  // rr[l][j] = R_lj, upper triangular
+  T w[kMaxCables];               // R^-T (b_S - Z_S lambda_0)
+  for (int j = 0; j < k; ++j) {
+    const T* zj = p.z[rows[j]];
+    T norm2 = T(0);
+    for (int a = 0; a < r; ++a) {
+      q[j][a] = zj[a];
+      norm2 += zj[a] * zj[a];
+    }
+    for (int l = 0; l < j; ++l) rr[l][j] = T(0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int l = 0; l < j; ++l) {
+        T dot = T(0);
+        for (int a = 0; a < r; ++a) dot += q[l][a] * q[j][a];
+        rr[l][j] += dot;
+        for (int a = 0; a < r; ++a) q[j][a] -= dot * q[l][a];
+      }
+    }
+    T left2 = T(0);
+    for (int a = 0; a < r; ++a) left2 += q[j][a] * q[j][a];
+    if (!(Value(left2) > Value(RelTol<T>() * RelTol<T>() * norm2))) {
+      return false;
+    }
+    const T left = sqrt(left2);
+    rr[j][j] = left;
+    for (int a = 0; a < r; ++a) q[j][a] /= left;
+    const int i = rows[j];
+    T rhs = (bound[i] == TensionBound::kLower ? p.t_min : p.t_max) - p.tp[i];
+    for (int a = 0; a < r; ++a) rhs -= zj[a] * p.lambda0[a];
+    for (int l = 0; l < j; ++l) rhs -= rr[l][j] * w[l];
+    w[j] = rhs / left;
+  }
+  T lambda[kMaxCables];
+  for (int a = 0; a < r; ++a) {
+    T sum = p.lambda0[a];
+    for (int j = 0; j < k; ++j) sum += q[j][a] * w[j];
+    lambda[a] = sum;
+  }
+  T nu[kMaxCables] = {};  // R nu = w
+  for (int j = k - 1; j >= 0; --j) {
+    T sum = w[j];
+    for (int l = j + 1; l < k; ++l) sum -= rr[j][l] * nu[l];
+    nu[j] = sum / rr[j][j];
+  }
   T violation = T(0);
   T wrong_sign = T(0);
-  CableVector<T> nu = CableVector<T>::Zero(m);
-  for (int i = 0, j = 0; i < m; ++i) {
-    const T below = t_min - t(i);
-    const T above = t(i) - t_max;
-    if (Value(below) > Value(violation)) violation = below;
-    if (Value(above) > Value(violation)) violation = above;
-    if (bound[i] == TensionBound::kFree) continue;
-    nu(i) = x(r + j++);
-    const T wrong = bound[i] == TensionBound::kLower ? -nu(i) : nu(i);
+  T t[kMaxCables];
+  for (int i = 0; i < m; ++i) {
+    T sum = p.tp[i];
+    for (int a = 0; a < r; ++a) sum += p.z[i][a] * lambda[a];
+    t[i] = sum;
+    T off = T(0);  // outside the bounds, or off the bound it is on
+    switch (bound[i]) {
+      case TensionBound::kFree:
+        off = p.t_min - t[i] > t[i] - p.t_max ? p.t_min - t[i] : t[i] - p.t_max;
+        break;
+      case TensionBound::kLower:
+        off = t[i] > p.t_min ? t[i] - p.t_min : p.t_min - t[i];
+        break;
+      case TensionBound::kUpper:
+        off = t[i] > p.t_max ? t[i] - p.t_max : p.t_max - t[i];
+        break;
+    }
+    if (Value(off) > Value(violation)) violation = off;
+  }
+  for (int j = 0; j < k; ++j) {
+    const T wrong = bound[rows[j]] == TensionBound::kLower ? -nu[j] : nu[j];
     if (Value(wrong) > Value(wrong_sign)) wrong_sign = wrong;
   }
-  if (!(Value(violation) <= Value(tol) && Value(wrong_sign) <= Value(tol))) {
+  if (!(Value(violation) <= Value(p.tol) &&
+        Value(wrong_sign) <= Value(p.tol))) {
     return false;
   }
   s->status = TensionStatus::kOptimal;
-  s->tensions = t;
-  s->multipliers = nu;
-  for (int i = 0; i < m; ++i) s->bound[i] = bound[i];
-  s->active = BoundCount(m, bound);
+  s->tensions.resize(m);
+  s->multipliers.resize(m);
+  for (int i = 0; i < m; ++i) {
+    s->tensions(i) = t[i];
+    s->multipliers(i) = T(0);
+    s->bound[i] = bound[i];
+  }
+  for (int j = 0; j < k; ++j) s->multipliers(rows[j]) = nu[j];
+  s->active = k;
   s->max_violation = violation;
   s->max_wrong_sign = wrong_sign;
   return true;
@@ -161,162 +324,255 @@ bool CertifyActiveSet(const NullSpaceBasis<T>& N, const CableVector<T>& tp,
 // Every assignment of at most r cables to a bound, fewest first, until one
 // certifies (kOptimal in `s`); none: `s` stays kInfeasible. Exhaustive, so
 // the reference the dual method is tested against, and its fallback.
-template <typename T>
-void EnumerateActiveSets(const NullSpaceBasis<T>& N, const CableVector<T>& tp,
-                         const CableVector<T>& c, T t_min, T t_max, T tol,
-                         TensionSolution<T>* s) {
-  const int m = static_cast<int>(N.rows());
-  const int r = static_cast<int>(N.cols());
+template <int kM = 0, int kR = 0, typename T>
+void EnumerateActiveSets(const TensionProblem<T>& p, TensionSolution<T>* s) {
   TensionBound bound[kMaxCables];
-  for (int k = 0; k <= r && k <= m; ++k) {
-    for (int i = 0; i < m; ++i) bound[i] = TensionBound::kFree;
+  for (int k = 0; k <= p.r && k <= p.m; ++k) {
+    for (int i = 0; i < p.m; ++i) bound[i] = TensionBound::kFree;
     for (int i = 0; i < k; ++i) bound[i] = TensionBound::kLower;
     // The first assignment with k bounds is cables 0..k-1 at their lower
     // bound; NextAssignment walks the rest.
     bool more = true;
     while (more) {
-      if (CertifyActiveSet(N, tp, c, bound, t_min, t_max, tol, s)) return;
-      more = k > 0 && NextAssignment(m, k, bound);
+      if (CertifyActiveSet<kM, kR>(p, bound, s)) return;
+      more = k > 0 && NextAssignment(p.m, k, bound);
     }
   }
 }
 
-// The dual active-set method of Goldfarb and Idnani (1983), the one quadprog
-// uses, on the lambda form: minimise 1/2 l^T Q l + g^T l subject to the 2m
-// rows a_j l >= b_j (cable i's lower bound: a = N_i, b = t_min - T_p,i; its
-// upper bound: a = -N_i, b = T_p,i - t_max). It starts at the unconstrained
-// minimum and adds the most violated row, keeping the multipliers of the
-// active rows non-negative (dropping a row whose multiplier would go
-// negative), until no row is violated: a handful of r x r solves where the
-// enumeration above may try hundreds of active sets. Its answer is an
-// active set, which the caller certifies like any other. Returns kOptimal
-// with `bound` set, kInfeasible when a row cannot be met together with the
-// active ones (a Farkas certificate: a_p = -sum_j r_j a_j with r >= 0, while
-// b_p + sum_j r_j b_j > 0), or kSingular when it gives up (an iteration
-// cap, or a singular system): the caller then enumerates.
+// Row j of the dual method: j < m is cable j's lower bound (a = z_j, b =
+// t_min - T_p,j), m + j its upper bound (a = -z_j, b = T_p,j - t_max), met
+// when a lambda >= b.
 template <typename T>
-TensionStatus DualActiveSet(const NullSpaceBasis<T>& N,
-                            const CableVector<T>& tp, const CableVector<T>& c,
-                            T t_min, T t_max, T tol, TensionBound* bound) {
-  using Kkt = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
-                            kMaxKkt, kMaxKkt>;
-  const int m = static_cast<int>(N.rows());
-  const int r = static_cast<int>(N.cols());
-  // Row j < m: cable j's lower bound; row m + j: its upper bound.
-  auto row_a = [&](int j, int k) { return j < m ? N(j, k) : -N(j - m, k); };
-  auto row_b = [&](int j) { return j < m ? t_min - tp(j) : tp(j - m) - t_max; };
-  const Kkt q = N.transpose().lazyProduct(N);
-  KktVector<T> g = -N.transpose().lazyProduct((tp - c).eval());
-  KktVector<T> lambda = Eigen::FullPivLU<Kkt>(q).solve(g);  // Q l = -g
-  // a_j l - b_j: negative where row j is violated.
-  auto slack = [&](int j) {
-    T s = -row_b(j);
-    for (int k = 0; k < r; ++k) s += row_a(j, k) * lambda(k);
-    return s;
-  };
-  int active[kMaxKkt];
-  T u[kMaxKkt];
-  int na = 0;
-  for (int iteration = 0; iteration < 8 * kMaxCables; ++iteration) {
-    // The most violated row.
-    int p = -1;
-    T worst = -tol;
-    for (int j = 0; j < 2 * m; ++j) {
-      const T s = slack(j);
-      if (Value(s) < Value(worst)) {
-        worst = s;
-        p = j;
-      }
+T RowB(const TensionProblem<T>& p, int j) {
+  return j < p.m ? p.t_min - p.tp[j] : p.tp[j - p.m] - p.t_max;
+}
+template <typename T>
+T RowA(const TensionProblem<T>& p, int j, int a) {
+  return j < p.m ? p.z[j][a] : -p.z[j - p.m][a];
+}
+
+// Whether the rows `rows` with the weights `y` (>= 0) prove that no lambda
+// meets every row to within the tolerance (Farkas): for lambda meeting them,
+// 0 <= sum_j y_j (a_j lambda - b_j + tol) = rho lambda - margin + tol sum y
+// with rho = sum_j y_j a_j and margin = sum_j y_j b_j. A lambda of tensions
+// within the bounds has |lambda| = |T - T_p| <= |T| <= sqrt(m) max |t| (T_p
+// is orthogonal to Z), so rho lambda <= |rho|_1 m max |t|; a margin above
+// that plus tol sum y leaves no such lambda. So rho need not vanish, only be
+// small against the margin: checked, not trusted.
+template <typename T>
+bool FarkasCertifies(const TensionProblem<T>& p, const int* rows, const T* y,
+                     int count) {
+  using std::abs;
+  T margin = T(0);
+  T weight = T(0);
+  T rho1 = T(0);
+  for (int j = 0; j < count; ++j) {
+    if (Value(y[j]) < T(0)) return false;
+    margin += y[j] * RowB(p, rows[j]);
+    weight += y[j];
+  }
+  for (int a = 0; a < p.r; ++a) {
+    T sum = T(0);
+    for (int j = 0; j < count; ++j) sum += y[j] * RowA(p, rows[j], a);
+    rho1 += abs(sum);
+  }
+  const T t_abs = abs(p.t_min) > abs(p.t_max) ? abs(p.t_min) : abs(p.t_max);
+  return Value(margin) > Value(p.tol * weight + rho1 * T(p.m) * t_abs);
+}
+
+// The dual active-set method of Goldfarb and Idnani (1983), the one quadprog
+// uses, on the lambda form, where the Hessian is I: minimise
+// 1/2 |lambda - lambda_0|^2 subject to the 2m rows a_j lambda >= b_j. It
+// starts at the unconstrained minimum lambda_0 and adds the most violated
+// row, keeping the multipliers u of the active rows non-negative (dropping
+// a row whose multiplier would go negative), until no row is violated by
+// more than the tolerance. It keeps J^T C = [R; 0] with J r x r orthogonal
+// and C the active rows as columns, updated by Givens rotations as rows
+// come and go: the step of lambda is the part of a_p in J's last r - q
+// columns, that of u is R^-1 times the rest. Its answer is an active set,
+// which the caller certifies like any other. Returns kOptimal with `bound`
+// set; kInfeasible when the entering row cannot be met with the active ones
+// and FarkasCertifies says so (a_p = sum_j v_j a_j with every v_j <= 0, so
+// y = (1, -v)); or kSingular when it gives up (an iteration cap, or a
+// certificate too weak to check): the caller then enumerates.
+template <int kM = 0, int kR = 0, typename T>
+TensionStatus DualActiveSet(const TensionProblem<T>& p, TensionBound* bound) {
+  using std::sqrt;
+  const int m = kM > 0 ? kM : p.m;
+  const int r = kR > 0 ? kR : p.r;
+  T lambda[kMaxCables];
+  T j_mat[kMaxCables][kMaxCables];  // j_mat[col][a]: column col of J
+  T rr[kMaxCables][kMaxCables];     // rr[col][l] = R_l,col
+  for (int a = 0; a < r; ++a) {
+    lambda[a] = p.lambda0[a];
+    for (int b = 0; b < r; ++b) j_mat[a][b] = T(a == b);
+  }
+  int active[kMaxCables];
+  T u[kMaxCables];
+  int q = 0;
+  // The Givens rotation of entries i0 < i1 that zeroes v[i1] into v[i0],
+  // applied along to J's columns i0, i1 (J^T C stays [R; 0]) and to rows
+  // i0, i1 of R's columns first..last-1.
+  auto rotate = [&](T* v, int i0, int i1, int first, int last) {
+    const T h = sqrt(v[i0] * v[i0] + v[i1] * v[i1]);
+    if (!(Value(h) > T(0))) return;
+    const T cs = v[i0] / h;
+    const T sn = v[i1] / h;
+    v[i0] = h;
+    v[i1] = T(0);
+    for (int a = 0; a < r; ++a) {
+      const T x0 = j_mat[i0][a];
+      const T x1 = j_mat[i1][a];
+      j_mat[i0][a] = cs * x0 + sn * x1;
+      j_mat[i1][a] = -sn * x0 + cs * x1;
     }
-    if (p < 0) {
+    for (int col = first; col < last; ++col) {
+      const T x0 = rr[col][i0];
+      const T x1 = rr[col][i1];
+      rr[col][i0] = cs * x0 + sn * x1;
+      rr[col][i1] = -sn * x0 + cs * x1;
+    }
+  };
+  T t[kMaxCables];  // T_p + Z lambda
+  int steps = 0;
+  for (;;) {
+    // The most violated row.
+    for (int i = 0; i < m; ++i) {
+      T sum = p.tp[i];
+      for (int a = 0; a < r; ++a) sum += p.z[i][a] * lambda[a];
+      t[i] = sum;
+    }
+    int pr = -1;
+    T worst = -p.tol;
+    for (int i = 0; i < m; ++i) {
+      const T below = t[i] - p.t_min;
+      const T above = p.t_max - t[i];
+      if (Value(below) < Value(worst)) worst = below, pr = i;
+      if (Value(above) < Value(worst)) worst = above, pr = m + i;
+    }
+    if (pr < 0) {
       for (int i = 0; i < m; ++i) bound[i] = TensionBound::kFree;
-      for (int j = 0; j < na; ++j) {
+      for (int j = 0; j < q; ++j) {
         bound[active[j] % m] =
             active[j] < m ? TensionBound::kLower : TensionBound::kUpper;
       }
       return TensionStatus::kOptimal;
     }
+    T slack = worst;  // a_p lambda - b_p < 0
+    T ap[kMaxCables];
+    T ap2 = T(0);
+    for (int a = 0; a < r; ++a) {
+      ap[a] = pr < m ? p.z[pr][a] : -p.z[pr - m][a];
+      ap2 += ap[a] * ap[a];
+    }
     T up = T(0);  // the multiplier of row p as it enters
     for (;;) {
-      // [Q  -C^T; C  0] [z; rr] = [a_p; 0]: the primal step z and the change
-      // rr of the active multipliers per unit of up.
-      Kkt kkt = Kkt::Zero(r + na, r + na);
-      KktVector<T> rhs = KktVector<T>::Zero(r + na);
-      kkt.topLeftCorner(r, r) = q;
-      for (int k = 0; k < r; ++k) rhs(k) = row_a(p, k);
-      for (int j = 0; j < na; ++j) {
-        for (int k = 0; k < r; ++k) {
-          kkt(r + j, k) = row_a(active[j], k);
-          kkt(k, r + j) = -row_a(active[j], k);
-        }
+      if (++steps > 8 * kMaxCables) return TensionStatus::kSingular;
+      T d[kMaxCables];  // J^T a_p
+      for (int col = 0; col < r; ++col) {
+        T sum = T(0);
+        for (int a = 0; a < r; ++a) sum += j_mat[col][a] * ap[a];
+        d[col] = sum;
       }
-      const Eigen::FullPivLU<Kkt> lu(kkt);
-      if (!lu.isInvertible()) return TensionStatus::kSingular;
-      const KktVector<T> x = lu.solve(rhs);
-      T az = T(0);  // a_p z = z^T Q z >= 0
-      for (int k = 0; k < r; ++k) az += row_a(p, k) * x(k);
-      const T s = slack(p);
+      T v[kMaxCables];  // R^-1 d_1: a_p = C v + z
+      for (int l = q - 1; l >= 0; --l) {
+        T sum = d[l];
+        for (int col = l + 1; col < q; ++col) sum -= rr[col][l] * v[col];
+        v[l] = sum / rr[l][l];
+      }
+      T dz = T(0);  // |z|^2 = a_p z, z = J_2 d_2
+      for (int col = q; col < r; ++col) dz += d[col] * d[col];
+      // z = 0 (a_p in the span of the active rows): always so with r of
+      // them, else when |z|^2 = a_p z is below 10 RelTol |a_p|^2 (a step
+      // -slack / |z|^2 along a z that small would be mostly rounding).
+      const bool primal = q < r && Value(dz) > Value(T(10) * RelTol<T>() * ap2);
       // The partial step: the first active multiplier to reach zero.
       int blocking = -1;
       T t1 = T(0);
-      for (int j = 0; j < na; ++j) {
-        const T rj = x(r + j);
-        if (!(Value(rj) < T(0))) continue;
-        const T t = u[j] / -rj;
-        if (blocking < 0 || Value(t) < Value(t1)) t1 = t, blocking = j;
+      for (int j = 0; j < q; ++j) {
+        if (!(Value(v[j]) > T(0))) continue;
+        const T step = u[j] / v[j];
+        if (blocking < 0 || Value(step) < Value(t1)) t1 = step, blocking = j;
       }
-      // z = 0 (a_p in the span of the active rows): always so with r of
-      // them, else decided relative to |a_p|^2 / |Q|, the scale of z^T Q z.
-      T ap2 = T(0);
-      for (int k = 0; k < r; ++k) ap2 += row_a(p, k) * row_a(p, k);
-      const bool primal = na < r && Value(az) * Value(q.cwiseAbs().maxCoeff()) >
-                                        T(10) * RelTol<T>() * Value(ap2);
       if (!primal && blocking < 0) {
-        // The Farkas certificate above, accepted only with a clear margin
-        // (else the enumeration decides a case this close to feasible).
-        // Checked: a_p + sum_j r_j a_j = 0 (to rounding), then the margin.
-        T margin = row_b(p);
-        T weight = T(1);
-        T residual = T(0);
-        for (int j = 0; j < na; ++j) {
-          margin += x(r + j) * row_b(active[j]);
-          weight += x(r + j);
-        }
-        for (int k = 0; k < r; ++k) {
-          T sum = row_a(p, k);
-          for (int j = 0; j < na; ++j) sum += x(r + j) * row_a(active[j], k);
-          residual += sum * sum;
-        }
-        const bool identity =
-            Value(residual) <=
-            T(1e4) * RelTol<T>() * RelTol<T>() * Value(weight * weight);
-        return identity && Value(margin) > Value(tol * weight)
-                   ? TensionStatus::kInfeasible
-                   : TensionStatus::kSingular;
+        int rows[kMaxCables + 1];
+        T y[kMaxCables + 1];
+        rows[0] = pr;
+        y[0] = T(1);
+        for (int j = 0; j < q; ++j) rows[j + 1] = active[j], y[j + 1] = -v[j];
+        return FarkasCertifies(p, rows, y, q + 1) ? TensionStatus::kInfeasible
+                                                  : TensionStatus::kSingular;
       }
-      const T t2 = primal ? -s / az : T(0);
+      const T t2 = primal ? -slack / dz : T(0);
       const bool full = primal && (blocking < 0 || Value(t2) <= Value(t1));
-      const T t = full ? t2 : t1;
+      const T step = full ? t2 : t1;
       if (primal) {
-        for (int k = 0; k < r; ++k) lambda(k) += t * x(k);
+        // lambda += step z; the slack of row p grows by step |z|^2.
+        for (int a = 0; a < r; ++a) {
+          T za = T(0);
+          for (int col = q; col < r; ++col) za += j_mat[col][a] * d[col];
+          lambda[a] += step * za;
+        }
+        slack += step * dz;
       }
-      for (int j = 0; j < na; ++j) u[j] += t * x(r + j);
-      up += t;
+      for (int j = 0; j < q; ++j) u[j] -= step * v[j];
+      up += step;
       if (full) {
-        active[na] = p;
-        u[na++] = up;
+        // Rotate d's tail into d[q], J along: R gains the column d[0..q].
+        for (int col = q + 1; col < r; ++col) rotate(d, q, col, 0, 0);
+        for (int l = 0; l <= q; ++l) rr[q][l] = d[l];
+        active[q] = pr;
+        u[q++] = up;
         break;
       }
-      // Drop the blocking row and go on adding p.
-      for (int j = blocking; j + 1 < na; ++j) {
-        active[j] = active[j + 1];
-        u[j] = u[j + 1];
+      // Drop the blocking row: R loses that column and is upper Hessenberg
+      // from there; Givens rotations restore it, J along.
+      for (int col = blocking; col + 1 < q; ++col) {
+        for (int l = 0; l < q; ++l) rr[col][l] = rr[col + 1][l];
+        active[col] = active[col + 1];
+        u[col] = u[col + 1];
       }
-      --na;
+      --q;
+      for (int col = blocking; col < q; ++col) {
+        rotate(rr[col], col, col + 1, col + 1, q);
+      }
     }
-    if (na > r) return TensionStatus::kSingular;
   }
-  return TensionStatus::kSingular;
+}
+
+// OptimalTensions (below) at compile-time sizes kM, kN (0: run time).
+template <int kM, int kN, typename T>
+TensionSolution<T> SolveTensions(const StructureMatrix<T>& A,
+                                 const WrenchVector<T>& D, T t_min, T t_max,
+                                 const CableVector<T>& target,
+                                 const TensionBound* warm_start) {
+  constexpr int kR = kM > 0 ? kM - kN : 0;
+  TensionSolution<T> s;
+  const int m = static_cast<int>(A.cols());
+  s.tensions = CableVector<T>::Zero(m);
+  s.multipliers = CableVector<T>::Zero(m);
+  TensionProblem<T> p;
+  if (!MakeTensionProblem<kM, kN>(A, D, t_min, t_max, target, &p)) {
+    s.status = TensionStatus::kSingular;
+    return s;
+  }
+  if (warm_start != nullptr && CertifyActiveSet<kM, kR>(p, warm_start, &s)) {
+    return s;
+  }
+  TensionBound bound[kMaxCables];
+  const TensionStatus dual = DualActiveSet<kM, kR>(p, bound);
+  if (dual == TensionStatus::kInfeasible) {
+    s.status = TensionStatus::kInfeasible;
+    return s;
+  }
+  if (dual == TensionStatus::kOptimal &&
+      CertifyActiveSet<kM, kR>(p, bound, &s)) {
+    return s;
+  }
+  // The dual method gave up, or its set did not certify (rounding).
+  EnumerateActiveSets<kM, kR>(p, &s);
+  return s;
 }
 
 }  // namespace internal
@@ -325,44 +581,22 @@ TensionStatus DualActiveSet(const NullSpaceBasis<T>& N,
 // file). `target` is c, m x 1. `warm_start`, when given, is an active set to
 // try first (m entries: the `bound` of the previous solution along a path,
 // whose optimum moves little from step to step); the answer is the same
-// with or without it, only found sooner.
+// with or without it, only found sooner. The prototype's modules (6 cables
+// on 3 DOF, 2 on 1) run at compile-time sizes, any other at run-time ones.
 template <typename T>
 TensionSolution<T> OptimalTensions(const StructureMatrix<T>& A,
                                    const WrenchVector<T>& D, T t_min, T t_max,
                                    const CableVector<T>& target,
                                    const TensionBound* warm_start = nullptr) {
-  TensionSolution<T> s;
-  const int m = static_cast<int>(A.cols());
-  const NullSpaceBasis<T> N = NullSpace(A);
-  const int r = static_cast<int>(N.cols());
-  s.tensions = CableVector<T>::Zero(m);
-  s.multipliers = CableVector<T>::Zero(m);
-  if (m - r < static_cast<int>(A.rows())) {
-    s.status = TensionStatus::kSingular;
-    return s;
+  if (A.rows() == 3 && A.cols() == 6) {
+    return internal::SolveTensions<6, 3>(A, D, t_min, t_max, target,
+                                         warm_start);
   }
-  const CableVector<T> tp = ParticularTension(A, D);
-  const T scale = t_max > T(1) ? t_max : T(1);
-  const T tol = T(4) * RelTol<T>() * (scale + tp.cwiseAbs().maxCoeff());
-  if (warm_start != nullptr && internal::BoundCount(m, warm_start) <= r &&
-      internal::CertifyActiveSet(N, tp, target, warm_start, t_min, t_max, tol,
-                                 &s)) {
-    return s;
+  if (A.rows() == 1 && A.cols() == 2) {
+    return internal::SolveTensions<2, 1>(A, D, t_min, t_max, target,
+                                         warm_start);
   }
-  TensionBound bound[kMaxCables];
-  const TensionStatus dual =
-      internal::DualActiveSet(N, tp, target, t_min, t_max, tol, bound);
-  if (dual == TensionStatus::kInfeasible) {
-    s.status = TensionStatus::kInfeasible;
-    return s;
-  }
-  if (dual == TensionStatus::kOptimal &&
-      internal::CertifyActiveSet(N, tp, target, bound, t_min, t_max, tol, &s)) {
-    return s;
-  }
-  // The dual method gave up, or its set did not certify (rounding).
-  internal::EnumerateActiveSets(N, tp, target, t_min, t_max, tol, &s);
-  return s;
+  return internal::SolveTensions<0, 0>(A, D, t_min, t_max, target, warm_start);
 }
 
 // The minimum-norm tensions of §5.3.1 (c = 0).
