@@ -458,12 +458,11 @@ TYPED_TEST(TensionDistributionTest, TheDualMethodAgreesWithTheEnumeration) {
     TensionSolution<T> e;
     internal::EnumerateActiveSets(p, &e);
     ASSERT_EQ(s.status, e.status);
-    TensionBound bound[kMaxCables];
-    const TensionStatus dual = internal::DualActiveSet(p, bound);
-    TensionSolution<T> certified;
-    dual_alone +=
-        dual == e.status && (dual != TensionStatus::kOptimal ||
-                             internal::CertifyActiveSet(p, bound, &certified));
+    internal::KktPoint<T> x;
+    const TensionStatus dual = internal::DualActiveSet(p, &x);
+    TensionSolution<T> checked;
+    dual_alone += dual == e.status && (dual != TensionStatus::kOptimal ||
+                                       internal::CheckKkt(p, x, &checked));
     if (s.status != TensionStatus::kOptimal) {
       ++infeasible;
       continue;

@@ -16,7 +16,8 @@
 // lambda); that check is the certificate, returned with the solution. The
 // active set is found by, in order: the caller's warm start (the last step's
 // set along a path), the dual active-set method of Goldfarb and Idnani (a
-// few rank-one updates of an r x r factorisation), and, should that give up,
+// few Givens updates of an r x r factorisation; its own KKT point is checked
+// the same way), and, should that give up or its point fail the check,
 // every assignment of at most r cables to a bound, fewest first (with m = 6,
 // r = 3: 1 + 12 + 60 + 160 = 233 of them).
 //
@@ -56,7 +57,7 @@ struct TensionSolution {
   int active = 0;  // cables on a bound
   // The certificate: the largest bound violation of any cable or distance of
   // a bound cable from its bound (N), and the largest multiplier of the wrong
-  // sign, both <= the tolerance used.
+  // sign, both <= the tolerance used (as is the stationarity residual).
   T max_violation = T(0);
   T max_wrong_sign = T(0);
 };
@@ -211,24 +212,98 @@ inline bool NextAssignment(int m, int k, TensionBound* bound) {
   }
 }
 
-// Whether the active set `bound` gives the certified optimum; if so, fills
-// `s`. Its KKT point is the projection of lambda_0 onto the rows S of the
-// bound cables, z_i lambda = b_i (b_i = bound - T_p,i):
+// A candidate optimum: lambda, the active set and the multipliers nu_i of
+// the cables (as in TensionSolution: 0 on a free cable).
+template <typename T>
+struct KktPoint {
+  T lambda[kMaxCables];
+  T nu[kMaxCables];
+  TensionBound bound[kMaxCables];
+};
+
+// The certificate: whether `x` is the optimum, checked, not trusted. Its
+// KKT conditions in lambda: stationarity lambda - lambda_0 = sum_i nu_i z_i
+// (Z^T of (T - c) = A^T mu + sum_i nu_i e_i), every cable within its bounds,
+// the bound cables on them, and every nu_i of its bound's sign, all to the
+// tolerance. If so, fills `s` (T = T_p + Z lambda).
+template <int kM = 0, int kR = 0, typename T>
+bool CheckKkt(const TensionProblem<T>& p, const KktPoint<T>& x,
+              TensionSolution<T>* s) {
+  using std::abs;
+  const int m = kM > 0 ? kM : p.m;
+  const int r = kR > 0 ? kR : p.r;
+  T residual = T(0);
+  for (int a = 0; a < r; ++a) {
+    T sum = x.lambda[a] - p.lambda0[a];
+    for (int i = 0; i < m; ++i) sum -= x.nu[i] * p.z[i][a];
+    if (Value(abs(sum)) > Value(residual)) residual = abs(sum);
+  }
+  T violation = T(0);
+  T wrong_sign = T(0);
+  T t[kMaxCables];
+  int active = 0;
+  for (int i = 0; i < m; ++i) {
+    T sum = p.tp[i];
+    for (int a = 0; a < r; ++a) sum += p.z[i][a] * x.lambda[a];
+    t[i] = sum;
+    T off = T(0);    // outside the bounds, or off the bound it is on
+    T wrong = T(0);  // nu_i of the wrong sign
+    switch (x.bound[i]) {
+      case TensionBound::kFree:
+        off = p.t_min - t[i] > t[i] - p.t_max ? p.t_min - t[i] : t[i] - p.t_max;
+        wrong = abs(x.nu[i]);
+        break;
+      case TensionBound::kLower:
+        off = abs(t[i] - p.t_min);
+        wrong = -x.nu[i];
+        ++active;
+        break;
+      case TensionBound::kUpper:
+        off = abs(t[i] - p.t_max);
+        wrong = x.nu[i];
+        ++active;
+        break;
+    }
+    if (Value(off) > Value(violation)) violation = off;
+    if (Value(wrong) > Value(wrong_sign)) wrong_sign = wrong;
+  }
+  if (!(Value(residual) <= Value(p.tol) && Value(violation) <= Value(p.tol) &&
+        Value(wrong_sign) <= Value(p.tol))) {
+    return false;
+  }
+  s->status = TensionStatus::kOptimal;
+  s->tensions.resize(m);
+  s->multipliers.resize(m);
+  for (int i = 0; i < m; ++i) {
+    s->tensions(i) = t[i];
+    s->multipliers(i) = x.bound[i] == TensionBound::kFree ? T(0) : x.nu[i];
+    s->bound[i] = x.bound[i];
+  }
+  s->active = active;
+  s->max_violation = violation;
+  s->max_wrong_sign = wrong_sign;
+  return true;
+}
+
+// The KKT point of the active set `bound`, into `x`: the projection of
+// lambda_0 onto the rows S of the bound cables, z_i lambda = b_i (b_i =
+// bound - T_p,i):
 //   lambda = lambda_0 + Z_S^T nu,  Z_S Z_S^T nu = b_S - Z_S lambda_0,
 // solved through Z_S^T = Q R (Gram-Schmidt, reorthogonalised once: Q is
 // orthonormal to rounding, so lambda = lambda_0 + Q R^-T (b_S - Z_S lambda_0)
-// meets its rows to rounding however close they are to dependent); rows
-// dependent to RelTol: false. Then checked: every cable within its bounds,
-// the bound cables on them, and the multipliers nu of the right sign.
+// meets its rows to rounding however close they are to dependent). False
+// when the rows are dependent to RelTol (or more than r).
 template <int kM = 0, int kR = 0, typename T>
-bool CertifyActiveSet(const TensionProblem<T>& p, const TensionBound* bound,
-                      TensionSolution<T>* s) {
+bool SolveActiveSet(const TensionProblem<T>& p, const TensionBound* bound,
+                    KktPoint<T>* x) {
   using std::sqrt;
   const int m = kM > 0 ? kM : p.m;
   const int r = kR > 0 ? kR : p.r;
   int rows[kMaxCables] = {};
   int k = 0;
   for (int i = 0; i < m; ++i) {
+    x->bound[i] = bound[i];
+    x->nu[i] = T(0);
     if (bound[i] != TensionBound::kFree) rows[k++] = i;
   }
   if (k > r) return false;       // more than r rows of Z are dependent
@@ -265,11 +340,10 @@ bool CertifyActiveSet(const TensionProblem<T>& p, const TensionBound* bound,
     for (int l = 0; l < j; ++l) rhs -= rr[l][j] * w[l];
     w[j] = rhs / left;
   }
-  T lambda[kMaxCables];
   for (int a = 0; a < r; ++a) {
     T sum = p.lambda0[a];
     for (int j = 0; j < k; ++j) sum += q[j][a] * w[j];
-    lambda[a] = sum;
+    x->lambda[a] = sum;
   }
   T nu[kMaxCables] = {};  // R nu = w
   for (int j = k - 1; j >= 0; --j) {
@@ -277,48 +351,17 @@ bool CertifyActiveSet(const TensionProblem<T>& p, const TensionBound* bound,
     for (int l = j + 1; l < k; ++l) sum -= rr[j][l] * nu[l];
     nu[j] = sum / rr[j][j];
   }
-  T violation = T(0);
-  T wrong_sign = T(0);
-  T t[kMaxCables];
-  for (int i = 0; i < m; ++i) {
-    T sum = p.tp[i];
-    for (int a = 0; a < r; ++a) sum += p.z[i][a] * lambda[a];
-    t[i] = sum;
-    T off = T(0);  // outside the bounds, or off the bound it is on
-    switch (bound[i]) {
-      case TensionBound::kFree:
-        off = p.t_min - t[i] > t[i] - p.t_max ? p.t_min - t[i] : t[i] - p.t_max;
-        break;
-      case TensionBound::kLower:
-        off = t[i] > p.t_min ? t[i] - p.t_min : p.t_min - t[i];
-        break;
-      case TensionBound::kUpper:
-        off = t[i] > p.t_max ? t[i] - p.t_max : p.t_max - t[i];
-        break;
-    }
-    if (Value(off) > Value(violation)) violation = off;
-  }
-  for (int j = 0; j < k; ++j) {
-    const T wrong = bound[rows[j]] == TensionBound::kLower ? -nu[j] : nu[j];
-    if (Value(wrong) > Value(wrong_sign)) wrong_sign = wrong;
-  }
-  if (!(Value(violation) <= Value(p.tol) &&
-        Value(wrong_sign) <= Value(p.tol))) {
-    return false;
-  }
-  s->status = TensionStatus::kOptimal;
-  s->tensions.resize(m);
-  s->multipliers.resize(m);
-  for (int i = 0; i < m; ++i) {
-    s->tensions(i) = t[i];
-    s->multipliers(i) = T(0);
-    s->bound[i] = bound[i];
-  }
-  for (int j = 0; j < k; ++j) s->multipliers(rows[j]) = nu[j];
-  s->active = k;
-  s->max_violation = violation;
-  s->max_wrong_sign = wrong_sign;
+  for (int j = 0; j < k; ++j) x->nu[rows[j]] = nu[j];
   return true;
+}
+
+// Whether the active set `bound` gives the certified optimum (its KKT point
+// passes CheckKkt); if so, fills `s`.
+template <int kM = 0, int kR = 0, typename T>
+bool CertifyActiveSet(const TensionProblem<T>& p, const TensionBound* bound,
+                      TensionSolution<T>* s) {
+  KktPoint<T> x;
+  return SolveActiveSet<kM, kR>(p, bound, &x) && CheckKkt<kM, kR>(p, x, s);
 }
 
 // Every assignment of at most r cables to a bound, fewest first, until one
@@ -390,14 +433,15 @@ bool FarkasCertifies(const TensionProblem<T>& p, const int* rows, const T* y,
 // more than the tolerance. It keeps J^T C = [R; 0] with J r x r orthogonal
 // and C the active rows as columns, updated by Givens rotations as rows
 // come and go: the step of lambda is the part of a_p in J's last r - q
-// columns, that of u is R^-1 times the rest. Its answer is an active set,
-// which the caller certifies like any other. Returns kOptimal with `bound`
-// set; kInfeasible when the entering row cannot be met with the active ones
-// and FarkasCertifies says so (a_p = sum_j v_j a_j with every v_j <= 0, so
-// y = (1, -v)); or kSingular when it gives up (an iteration cap, or a
-// certificate too weak to check): the caller then enumerates.
+// columns, that of u is R^-1 times the rest. Its answer is a KKT point
+// (lambda - lambda_0 = C u: nu_i = u_j on cable i's lower bound, -u_j on its
+// upper one), which the caller checks (CheckKkt) like any other. Returns
+// kOptimal with `x` set; kInfeasible when the entering row cannot be met with
+// the active ones and FarkasCertifies says so (a_p = sum_j v_j a_j with every
+// v_j <= 0, so y = (1, -v)); or kSingular when it gives up (an iteration cap,
+// or a certificate too weak to check): the caller then enumerates.
 template <int kM = 0, int kR = 0, typename T>
-TensionStatus DualActiveSet(const TensionProblem<T>& p, TensionBound* bound) {
+TensionStatus DualActiveSet(const TensionProblem<T>& p, KktPoint<T>* x) {
   using std::sqrt;
   const int m = kM > 0 ? kM : p.m;
   const int r = kR > 0 ? kR : p.r;
@@ -452,10 +496,16 @@ TensionStatus DualActiveSet(const TensionProblem<T>& p, TensionBound* bound) {
       if (Value(above) < Value(worst)) worst = above, pr = m + i;
     }
     if (pr < 0) {
-      for (int i = 0; i < m; ++i) bound[i] = TensionBound::kFree;
+      for (int a = 0; a < r; ++a) x->lambda[a] = lambda[a];
+      for (int i = 0; i < m; ++i) {
+        x->bound[i] = TensionBound::kFree;
+        x->nu[i] = T(0);
+      }
       for (int j = 0; j < q; ++j) {
-        bound[active[j] % m] =
-            active[j] < m ? TensionBound::kLower : TensionBound::kUpper;
+        const bool lower = active[j] < m;
+        const int i = lower ? active[j] : active[j] - m;
+        x->bound[i] = lower ? TensionBound::kLower : TensionBound::kUpper;
+        x->nu[i] += lower ? u[j] : -u[j];
       }
       return TensionStatus::kOptimal;
     }
@@ -560,17 +610,14 @@ TensionSolution<T> SolveTensions(const StructureMatrix<T>& A,
   if (warm_start != nullptr && CertifyActiveSet<kM, kR>(p, warm_start, &s)) {
     return s;
   }
-  TensionBound bound[kMaxCables];
-  const TensionStatus dual = DualActiveSet<kM, kR>(p, bound);
+  KktPoint<T> x;
+  const TensionStatus dual = DualActiveSet<kM, kR>(p, &x);
   if (dual == TensionStatus::kInfeasible) {
     s.status = TensionStatus::kInfeasible;
     return s;
   }
-  if (dual == TensionStatus::kOptimal &&
-      CertifyActiveSet<kM, kR>(p, bound, &s)) {
-    return s;
-  }
-  // The dual method gave up, or its set did not certify (rounding).
+  if (dual == TensionStatus::kOptimal && CheckKkt<kM, kR>(p, x, &s)) return s;
+  // The dual method gave up, or its point did not check (rounding).
   EnumerateActiveSets<kM, kR>(p, &s);
   return s;
 }
