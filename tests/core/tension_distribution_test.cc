@@ -292,8 +292,7 @@ void ExpectKkt(const StructureMatrix<T>& A, const WrenchVector<T>& D,
 // The split of one call: Z orthonormal with A Z = 0, T_p = A# D (the
 // pseudo-inverse of 4.6, computed the other way) orthogonal to Z, and
 // lambda_0 = Z^T (c - T_p), on every module; a rank-deficient A is refused.
-TYPED_TEST(TensionDistributionTest,
-           TheProblemSplitsTIntoAOrthonormalNullBasis) {
+TYPED_TEST(TensionDistributionTest, TheSplitHasAnOrthonormalNullBasis) {
   using T = TypeParam;
   const ArmGeometry<T> arm = generated::PrototypeArm<T>();
   std::mt19937 rng(5);
