@@ -84,8 +84,8 @@ struct TensionProblem {
 // Fills `p` for the wrench D at the pose of A; false when rank A < n.
 // Householder QR with column pivoting of A^T: A^T P = Q R, Q = [Q_1 Q_2]
 // with Q_1 m x n. Then A# D = Q_1 R^-T P^T D (A A^T = P R^T R P^T) and
-// Z = Q_2. The rank test is that of the row echelon form NullSpace uses: a
-// remaining column below RelTol of A's largest row.
+// Z = Q_2. Rank A < n when a remaining column's norm is below RelTol of A's
+// largest row (NullSpace's row echelon form tests its pivots likewise).
 //
 // Here and below, kM and kR (kN) > 0 fix m and r (n) at compile time, for the
 // prototype's modules (OptimalTensions picks them): the loops unroll, which
