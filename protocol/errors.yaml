@@ -201,7 +201,8 @@ sdo_abort:
     when: the index exists but the sub-index does not
   - code: 0x06090030
     name: invalid_value
-    when: a value outside an enumeration (joint type 2; capture control 2 written by the host)
+    when: a value outside an enumeration (joint type 2; capture control 2 written by the host; modes of
+      operation 0 to 5)
   - code: 0x06090031
     name: value_too_high
     when: a value above the object's HighLimit

@@ -499,9 +499,10 @@ SDO_ABORTS = [
     SdoAbort("ro-cob-id", 0x1200, 1, 0x06010002, "read_only", written=u32(0x601)),
     SdoAbort("length-mismatch", 0x1006, 0, 0x06070010, "length_mismatch", written=u16(2000)),
     SdoAbort("string-too-long", 0x2001, 0, 0x06070012, "length_too_high", written=b"x" * 17),
-    SdoAbort("value-too-high", 0x6060, 0, 0x06090031, "value_too_high", written=i8(5)),
+    SdoAbort("value-too-high", 0x6060, 0, 0x06090031, "value_too_high", written=i8(7)),
     SdoAbort("value-too-low", 0x6060, 0, 0x06090032, "value_too_low", written=i8(-4)),
     SdoAbort("invalid-value", 0x2000, 1, 0x06090030, "invalid_value", written=u8(2)),
+    SdoAbort("invalid-mode", 0x6060, 0, 0x06090030, "invalid_value", written=i8(5)),  # 6 is homing; 0..5 none
     SdoAbort("store-signature", 0x1010, 1, 0x08000020, "store_signature", written=u32(0x12345678)),
     SdoAbort(
         "device-state",

@@ -21,6 +21,7 @@ ROUND_TRIPS = {
     datatypes.UNSIGNED32: ((0x2030, 1), 4096),
     datatypes.INTEGER8: ((0x6060, 0), -2),
     datatypes.INTEGER16: ((0x2100, 1), -1234),
+    datatypes.INTEGER32: ((0x2090, 1), -123456),  # a home count: used only once homed (0x2091 = 1)
     datatypes.REAL32: ((0x2050, 1), 6.5),
     datatypes.VISIBLE_STRING: ((0x2001, 0), "hil label 16 chr"),
 }
@@ -29,6 +30,7 @@ SIZES = {
     datatypes.INTEGER8: 1,
     datatypes.UNSIGNED16: 2,
     datatypes.INTEGER16: 2,
+    datatypes.INTEGER32: 4,
     datatypes.UNSIGNED32: 4,
     datatypes.REAL32: 4,
 }

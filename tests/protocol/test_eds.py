@@ -12,12 +12,13 @@ from protocol_testing import FakeNetwork
 from cdra_arm.roster import NODE_IDS
 from cdra_protocol import od_model
 
-U8, I8, U16, I16, U32, R32, VS = (
+U8, I8, U16, I16, U32, I32, R32, VS = (
     datatypes.UNSIGNED8,
     datatypes.INTEGER8,
     datatypes.UNSIGNED16,
     datatypes.INTEGER16,
     datatypes.UNSIGNED32,
+    datatypes.INTEGER32,
     datatypes.REAL32,
     datatypes.VISIBLE_STRING,
 )
@@ -77,12 +78,18 @@ PUBLISHED = [
     (0x2203, 0, U16, "ro"),
     (0x2210, 0, U8, "rw"),
     (0x2211, MAX_CABLES, R32, "ro"),
+    (0x2090, MAX_CABLES, I32, "rw"),  # homing (docs/homing.md), added after v1
+    (0x2091, 0, U8, "rw"),
+    (0x2092, 1, U8, "ro"),
+    (0x2092, 2, R32, "ro"),
+    (0x2093, 0, R32, "rw"),
     (0x6007, 0, I16, "rw"),  # added after v1 (CHANGES-draft.md)
     (0x603F, 0, U16, "ro"),
     (0x6040, 0, U16, "rw"),
     (0x6041, 0, U16, "ro"),
     (0x6060, 0, I8, "rw"),
     (0x6061, 0, I8, "ro"),
+    (0x6098, 0, I8, "rw"),  # homing method, added after v1
 ]
 
 
@@ -268,8 +275,17 @@ def test_sync_and_emcy(ods: dict) -> None:
 
 def test_mode_limits(ods: dict) -> None:
     mode = ods[1][0x6060]
-    assert (mode.min, mode.max) == (-3, -1)
+    assert (mode.min, mode.max) == (-3, 6)  # 6 homing; the node refuses 0..5 (errors.yaml invalid_value)
     assert mode.default == -1
+    method = ods[1][0x6098]
+    assert (method.min, method.max, method.default) == (-1, -1, -1)
+
+
+def test_the_home_is_stored_and_its_result_is_not(ods: dict) -> None:
+    od = ods[1]
+    for index in (0x2090, 0x2091, 0x2093, 0x6098):
+        assert od[index].storage_location == "PERSIST_APP", f"0x{index:04X}"
+    assert od[0x2092].storage_location == "RAM"
 
 
 def test_canopen_local_node_serves_the_dictionary(ods: dict) -> None:

@@ -1,6 +1,9 @@
-// The quadrature encoder on each motor (thesis §5.2.1): 4000 counts per
-// motor revolution (protocol/README.md, 0x2030 sub 1), counting up as the
-// motor winds cable in, unwrapped (hal.h: the board unwraps).
+// The encoder on each motor (thesis §5.2.1): 4000 counts per motor
+// revolution (protocol/README.md, 0x2030 sub 1), counting up as the motor
+// winds cable in, unwrapped (hal.h: the board unwraps). Multi-turn
+// absolute (docs/homing.md): the count is a function of the shaft's angle
+// from its assembly reference (0 with the cable at its home length), so a
+// sim restarted with its plant elsewhere reads where the plant is.
 #ifndef CDRA_BOARDS_SIM_ENCODER_H_
 #define CDRA_BOARDS_SIM_ENCODER_H_
 

@@ -82,6 +82,8 @@ PlantParams MakePlantParams(const Options& o, int cables) {
   TensionSensorParams sensor;
   sensor.noise_n = o.tension_noise_n;
   p.sensors.assign(cables, sensor);
+  p.start_joints = o.start_pose;
+  p.homing_clamps = o.homing_clamps;
   return p;
 }
 

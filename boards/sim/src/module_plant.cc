@@ -1,5 +1,7 @@
 #include "module_plant.h"
 
+#include <cmath>
+
 #include "cdra/core/arm_geometry.h"
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/core/module_joints.h"
@@ -64,6 +66,46 @@ ModulePlant::ModulePlant(const core::ModuleGeometry<double>& geometry_mm,
   tension_.assign(m, 0.0);
   reading_.assign(m, 0.0f);
   for (int i = 0; i < m; ++i) reading_[i] = sensors_[i].Read(0.0, rng_);
+  if (!params.start_joints.empty()) {
+    core::JointVector<double> q(static_cast<int>(params.start_joints.size()));
+    for (int k = 0; k < q.size(); ++k) q(k) = params.start_joints[k];
+    const Eigen::Matrix3d r = core::ModuleRotation(geometry_m_, q);
+    platform_.set_state(r, Eigen::Vector3d::Zero());
+    // Each drum where its cable is just taut at that pose.
+    const core::CableVector<double> l = core::CableLengths(geometry_m_, r);
+    for (int i = 0; i < m; ++i) {
+      const double wound = home_free_m_[i] - l(i);
+      motors_[i].set_state(wound / params.transmission.Wound(1.0), 0.0);
+    }
+  }
+}
+
+Eigen::Vector3d ModulePlant::ClampMoment() const {
+  if (!params_.homing_clamps) return Eigen::Vector3d::Zero();
+  // Stiff against the platform's inertia (150 rad/s), critically damped.
+  constexpr double kOmega = 150.0;
+  const Eigen::Matrix3d r = platform_.rotation();
+  const Eigen::Vector3d w = platform_.angular_velocity();
+  const Eigen::Vector3d& inertia = params_.platform.inertia_kg_m2;
+  if (geometry_m_.type == core::JointType::kRevolute) {
+    const double alpha = std::atan2(r(0, 2), r(2, 2));
+    if (alpha >= 0.0) return Eigen::Vector3d::Zero();
+    const double i = inertia.y();
+    return Eigen::Vector3d(0.0, -i * kOmega * (kOmega * alpha + 2.0 * w.y()),
+                           0.0);
+  }
+  // The tilt: the rotation taking the platform's z axis back to the base's,
+  // and the angular velocity across the platform's z axis; the twist about
+  // it is free.
+  const Eigen::Vector3d z = r.col(2);
+  const Eigen::Vector3d axis = z.cross(Eigen::Vector3d::UnitZ());
+  const double s = axis.norm();
+  const double theta = std::atan2(s, z.z());
+  const Eigen::Vector3d back =
+      s > 1e-12 ? Eigen::Vector3d(axis * (theta / s)) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d tilt_rate = w - w.dot(z) * z;
+  const double i = inertia.x();
+  return i * kOmega * (kOmega * back - 2.0 * tilt_rate);
 }
 
 double ModulePlant::FreeLength(int i) const {
@@ -102,7 +144,7 @@ void ModulePlant::Step() {
   for (int i = 0; i < m; ++i) {
     motors_[i].Step(command_[i], params_.transmission.MotorLoad(t(i)), dt);
   }
-  platform_.Step(moment, dt);
+  platform_.Step(moment + ClampMoment(), dt);
   time_us_ += params_.step_us;
 }
 

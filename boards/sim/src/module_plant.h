@@ -5,9 +5,15 @@
 // geometry is the TRUE one (boards/sim/README.md, --truth), which the
 // firmware never sees: it keeps its own nominal parameters.
 //
-// Power-on state: the platform at the home pose (R = I, in its homing
-// clamps, §5.2.5a), at rest, every cable exactly taut (zero tension), the
-// encoders at 0.
+// Power-on state: the platform at rest at `start_joints` (default the home
+// pose R = I, §5.2.5a), every cable exactly taut there (zero tension). The
+// motor angles, and so the encoder counts, are those of that pose: 0 at
+// home. They are absolute (encoder.h), so a power cycle keeps them.
+//
+// The homing clamps (§5.2.5a, `homing_clamps`): a stiff, damped fixture that
+// holds a spherical module's tilt at theta = 0 but leaves its twist sigma
+// free (the clamps "cannot ensure" the twist), and the elbow's hard stop at
+// alpha = 0 (it only pushes alpha up).
 //
 // One Step advances everything by the fixed step with semi-implicit Euler:
 // tensions from the state at the start of the step, then every velocity,
@@ -46,6 +52,9 @@ struct PlantParams {
   // 1 kHz firmware step.
   uint32_t step_us = 100;
   uint32_t seed = 1;  // of the sensor noise
+  // alpha, or (phi, theta, sigma) at power-on (rad); empty: home.
+  std::vector<double> start_joints;
+  bool homing_clamps = false;
 };
 
 // Default platform inertias and damping of the prototype's modules (no
@@ -81,6 +90,9 @@ class ModulePlant {
   double length_mm(int cable) const;
   // Free (unstretched) cable length now (mm).
   double free_length_mm(int cable) const;
+  // The homing clamps' or hard stop's moment on the platform (N m), zero
+  // without them.
+  Eigen::Vector3d ClampMoment() const;
 
   Eigen::Matrix3d rotation() const { return platform_.rotation(); }
   // The true joint coordinates: alpha, or (phi, theta, sigma).

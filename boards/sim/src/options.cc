@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "cdra/core/arm_geometry.h"
 #include "cdra/generated/roster.h"
 #include "roster.h"
 
@@ -63,6 +64,12 @@ on a virtual CAN bus. See boards/sim/README.md.
   --duration S           stop after S seconds of virtual time
   --state-file FILE      write the true plant state (JSON) there every 0.1 s
                          of virtual time
+  --start-pose ANGLES    the plant's pose at power-on, rad: 'alpha' or
+                         'phi,theta,sigma' (default: home); the absolute
+                         encoders read that pose
+  --homing-clamps        the homing clamps on (shoulder, wrist: the tilt
+                         held at theta = 0, the twist free) and the elbow's
+                         hard stop at alpha = 0
   --quiet                no start and stop messages on stderr
   --help                 this text
 
@@ -94,7 +101,7 @@ bool ParseOptions(int argc, const char* const* argv,
       inline_value = true;
     }
     if (arg == "--help" || arg == "-h" || arg == "--realtime" ||
-        arg == "--fast" || arg == "--quiet") {
+        arg == "--fast" || arg == "--quiet" || arg == "--homing-clamps") {
       if (inline_value) {
         *error = arg + " takes no value";
         return false;
@@ -105,16 +112,18 @@ bool ParseOptions(int argc, const char* const* argv,
       }
       if (arg == "--quiet") {
         o->quiet = true;
+      } else if (arg == "--homing-clamps") {
+        o->homing_clamps = true;
       } else {
         o->clock_scale = arg == "--fast" ? 0.0 : 1.0;
       }
       continue;
     }
     static const char* const kWithValue[] = {
-        "--node-id",   "--module",        "--interface", "--channel",
-        "--port",      "--truth",         "--clock",     "--clock-scale",
-        "--storage",   "--tension-noise", "--seed",      "--duration",
-        "--state-file"};
+        "--node-id",    "--module",        "--interface", "--channel",
+        "--port",       "--truth",         "--clock",     "--clock-scale",
+        "--storage",    "--tension-noise", "--seed",      "--duration",
+        "--state-file", "--start-pose"};
     bool known = false;
     for (const char* name : kWithValue) known = known || arg == name;
     if (!known) {
@@ -207,6 +216,26 @@ bool ParseOptions(int argc, const char* const* argv,
       o->duration_s = x;
     } else if (arg == "--state-file") {
       o->state_file = value;
+    } else if (arg == "--start-pose") {
+      o->start_pose.clear();
+      std::string word;
+      bool ok = !value.empty();
+      for (size_t at = 0; ok && at <= value.size(); ++at) {
+        if (at < value.size() && value[at] != ',') {
+          word += value[at];
+          continue;
+        }
+        ok = ParseDouble(word, &x) && std::fabs(x) <= 3.15;
+        if (ok) o->start_pose.push_back(x);
+        word.clear();
+      }
+      if (!ok) {
+        *error =
+            "--start-pose must be angles in rad separated by commas "
+            "('alpha' or 'phi,theta,sigma'), not '" +
+            value + "'";
+        return false;
+      }
     }
   }
   if (o->node_id == 0) {
@@ -222,6 +251,13 @@ bool ParseOptions(int argc, const char* const* argv,
     }
   }
   o->module = generated::kRoster[o->module_index].name;
+  const size_t dof = o->module_index == core::kElbow ? 1 : 3;
+  if (!o->start_pose.empty() && o->start_pose.size() != dof) {
+    *error = "--start-pose of the " + o->module + " takes " +
+             std::to_string(dof) + " angle(s), not " +
+             std::to_string(o->start_pose.size());
+    return false;
+  }
   if (!have_channel) {
     o->channel =
         o->interface == BusInterface::kSocketCan ? "vcan0" : "239.74.163.2";

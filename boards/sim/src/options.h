@@ -4,12 +4,14 @@
 //            [--port P] [--truth FILE] [--clock realtime|fast]
 //            [--clock-scale X] [--realtime] [--fast] [--storage FILE]
 //            [--tension-noise N] [--seed S] [--duration S]
-//            [--state-file FILE] [--quiet] [--help]
+//            [--state-file FILE] [--start-pose ANGLES] [--homing-clamps]
+//            [--quiet] [--help]
 #ifndef CDRA_BOARDS_SIM_OPTIONS_H_
 #define CDRA_BOARDS_SIM_OPTIONS_H_
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace cdra::sim {
 
@@ -27,8 +29,10 @@ struct Options {
   std::string storage;       // parameter storage file
   double tension_noise_n = 0.0;
   uint32_t seed = 1;
-  double duration_s = 0.0;  // virtual seconds; 0: until signalled
-  std::string state_file;   // true plant state, rewritten every 0.1 s
+  double duration_s = 0.0;         // virtual seconds; 0: until signalled
+  std::string state_file;          // true plant state, rewritten every 0.1 s
+  std::vector<double> start_pose;  // rad, the plant at power-on; empty: home
+  bool homing_clamps = false;
   bool quiet = false;
   bool help = false;
 };

@@ -57,6 +57,23 @@ TEST(OptionsTest, ReadsEveryOption) {
   EXPECT_EQ(o.channel, "vcan0");
 }
 
+TEST(OptionsTest, StartPoseAndHomingClamps) {
+  Options o;
+  std::string error;
+  EXPECT_TRUE(o.start_pose.empty());
+  EXPECT_FALSE(o.homing_clamps);
+  ASSERT_TRUE(Parse(
+      {"--node-id", "1", "--start-pose", "0.5,-0.2,0.05", "--homing-clamps"},
+      &o, &error))
+      << error;
+  EXPECT_EQ(o.start_pose, (std::vector<double>{0.5, -0.2, 0.05}));
+  EXPECT_TRUE(o.homing_clamps);
+  Options elbow;
+  ASSERT_TRUE(Parse({"--node-id", "2", "--start-pose=0.3"}, &elbow, &error))
+      << error;
+  EXPECT_EQ(elbow.start_pose, (std::vector<double>{0.3}));
+}
+
 TEST(OptionsTest, ClockChoices) {
   std::string error;
   Options fast;
@@ -95,6 +112,11 @@ TEST(OptionsTest, BadCommandLinesSayWhy) {
       {"--node-id", "1", "--fast=1"},
       {"--node-id", "1", "--channel"},
       {"--node-id", "1", "--bogus"},
+      {"--node-id", "1", "--start-pose", "0.1"},      // three angles
+      {"--node-id", "2", "--start-pose", "0,0,0.1"},  // one angle
+      {"--node-id", "1", "--start-pose", "0,,0.1"},   // empty
+      {"--node-id", "1", "--start-pose", "0,0,4"},    // beyond pi
+      {"--node-id", "1", "--homing-clamps=1"},        // takes no value
   };
   for (const auto& args : bad) {
     Options o;

@@ -361,6 +361,62 @@ TEST_P(ModulePlantTest, WindingAMotorShortensTheFreeCableByTheDrum) {
   EXPECT_NEAR(before - plant.free_length_mm(0), 2 * kPi * 10.0, 1e-9);
 }
 
+// The absolute encoders: a plant that powers on elsewhere reads that pose,
+// its cables just taut there.
+TEST_P(ModulePlantTest, PowersOnAtItsStartPoseWithTheEncodersReadingIt) {
+  const core::ModuleGeometry<double> g = Module(GetParam());
+  PlantParams p;
+  const bool elbow = g.type == core::JointType::kRevolute;
+  p.start_joints =
+      elbow ? std::vector<double>{0.3} : std::vector<double>{0.5, 0.2, -0.1};
+  ModulePlant plant(g, p);
+  for (size_t k = 0; k < p.start_joints.size(); ++k) {
+    EXPECT_NEAR(plant.joints()(static_cast<int>(k)), p.start_joints[k], 1e-9);
+  }
+  const core::CableVector<double> home =
+      core::CableLengths(g, Eigen::Matrix3d::Identity().eval());
+  const double mm_per_count = 2 * kPi * 10.0 / 16000;
+  for (int i = 0; i < plant.cables(); ++i) {
+    EXPECT_NEAR(plant.free_length_mm(i), plant.length_mm(i), 1e-9);
+    EXPECT_EQ(plant.tension(i), 0.0);
+    // l = l_home - counts * mm_per_count, to the count.
+    EXPECT_NEAR(home(i) - plant.EncoderCounts(i) * mm_per_count,
+                plant.length_mm(i), mm_per_count);
+  }
+}
+
+// The homing clamps hold the tilt and leave the twist; the elbow's hard
+// stop only pushes alpha up.
+TEST_P(ModulePlantTest, TheHomingClampsHoldTheTiltButNotTheTwist) {
+  const core::ModuleGeometry<double> g = Module(GetParam());
+  const bool elbow = g.type == core::JointType::kRevolute;
+  const Eigen::Vector3d tilt =
+      elbow ? Eigen::Vector3d(0.0, -3.0, 0.0) : Eigen::Vector3d(3.0, 1.5, 0.0);
+  const Eigen::Vector3d twist(0.0, 0.0, 3.0);
+  // 0.5 s from home spinning at `w`, every drum 20 mm paid out (no cable
+  // taut: the platform free but for the clamps).
+  const auto run = [&](bool clamps, const Eigen::Vector3d& w) {
+    PlantParams p;
+    p.homing_clamps = clamps;
+    ModulePlant plant(g, p);
+    for (int i = 0; i < plant.cables(); ++i) {
+      plant.motor(i).set_state(-0.020 / p.transmission.Wound(1.0), 0.0);
+    }
+    plant.platform().set_state(Eigen::Matrix3d::Identity(), w);
+    for (int k = 0; k < 5000; ++k) plant.Step();
+    return plant.joints();
+  };
+  if (elbow) {
+    EXPECT_NEAR(run(true, tilt)(0), 0.0, 2e-3);  // stopped at alpha = 0
+    EXPECT_LT(run(false, tilt)(0), -0.1);        // no stop: on it goes
+    return;
+  }
+  const core::JointVector<double> q = run(true, tilt + twist);
+  EXPECT_NEAR(q(1), 0.0, 2e-3);         // theta held
+  EXPECT_GT(q(2), 0.1);                 // the twist turned on
+  EXPECT_GT(run(false, tilt)(1), 0.1);  // unclamped it tilts
+}
+
 std::string ModuleName(const ::testing::TestParamInfo<int>& info) {
   static const char* const kNames[] = {"Shoulder", "Elbow", "Wrist"};
   return kNames[info.param];

@@ -126,6 +126,13 @@ canopen::SdoAbort App::OnSdoWrite(const canopen::OdEntry& entry,
       data[0] == 2) {
     return canopen::SdoAbort::kInvalidValue;
   }
+  // Modes of operation: -3..-1 and 6 (homing); 0..5 are CiA 402 modes this
+  // drive does not have.
+  if (entry.index == od::kModesOfOperationIndex && size >= 1 &&
+      static_cast<int8_t>(data[0]) >= 0 &&
+      static_cast<int8_t>(data[0]) < kHomingModeOfOperation) {
+    return canopen::SdoAbort::kInvalidValue;
+  }
   return canopen::SdoAbort::kNone;
 }
 
@@ -144,12 +151,16 @@ void App::OnObjectWritten(const canopen::OdEntry& entry) {
       ApplyTensionSetpoint();
       return;
     case od::kModesOfOperationIndex:
-      // A change of mode while enabled starts the new mode from where the
-      // module is.
+      // Leaving homing mode ends a homing; a change of mode while enabled
+      // starts the new mode from where the module is.
+      if (!HomingMode()) homing_.Interrupt();
+      if (HomingMode() != homing_gains_) Reconfigure();
       if (drive_.state() == DriveState::kOperationEnabled &&
           controller_.configured()) {
         controller_.Engage(RequestedMode());
       }
+      ApplyTensionSetpoint();  // homing mode's own tensions, or 0x2102
+      WriteHome();
       return;
     case od::kCommunicationCyclePeriodIndex:
       ApplyInterpolationPeriod();
@@ -163,7 +174,11 @@ void App::OnObjectWritten(const canopen::OdEntry& entry) {
 // --- Parameters and setpoints ---------------------------------------------
 
 void App::Reconfigure() {
-  const Parameters p = ReadParameters(values());
+  Parameters p = ReadParameters(values());
+  // Homing pulls against the clamps: a stiffer load than the free platform
+  // the tension gain of 0x2050 is tuned for (0x2093).
+  homing_gains_ = HomingMode();
+  if (homing_gains_) p.loop.tension_kp = values().homing_tension_gain;
   param_error_ = Validate(p);
   drive_.set_enable_allowed(param_error_ == ParamError::kOk);
   if (param_error_ != ParamError::kOk) {
@@ -173,13 +188,24 @@ void App::Reconfigure() {
   SetpointGenerator::Limits limits;
   limits.max_joint_rate_rad_s = config_.max_joint_rate_rad_s;
   controller_.Configure(p, limits, board_.encoders);
+  // A stored home (absolute encoders: the counts mean the same pose after a
+  // power cycle); otherwise the counts at power-on stay the home.
+  const od::Storage& v = values();
+  if (v.home_status == 1) controller_.SetHomeCounts(v.home_encoder_counts);
+  homing_.Interrupt();
+  WriteHome();
   safety_ = SafetyMonitor(p);
   ApplyInterpolationPeriod();
   ApplyTensionSetpoint();
 }
 
+bool App::HomingMode() const {
+  return dictionary_.values().modes_of_operation == kHomingModeOfOperation;
+}
+
 Mode App::RequestedMode() const {
   const int8_t mode = dictionary_.values().modes_of_operation;
+  if (mode == kHomingModeOfOperation) return Mode::kCableTensions;
   if (mode == static_cast<int8_t>(Mode::kCableLengths)) {
     return Mode::kCableLengths;
   }
@@ -192,6 +218,7 @@ Mode App::RequestedMode() const {
 void App::ApplyControlword() {
   drive_.WriteControlword(values().controlword);
   ReportFaults(drive_.TakeRefused());
+  ApplyHomingStart(values().controlword);
   // A fault reset ends the EMCY of every fault it cleared (the node sends
   // the error reset once none is active).
   ClearReportedFaults(static_cast<FaultSet>(reported_ & ~drive_.latched()));
@@ -243,7 +270,50 @@ void App::ApplyLengthSetpoint() {
 void App::ApplyTensionSetpoint() {
   if (!controller_.configured()) return;
   controller_.SetTensionTarget(
-      TensionSetpoint(values(), controller_.parameters().cables()));
+      HomingMode()
+          ? Homing::HomeTensions(controller_)
+          : TensionSetpoint(values(), controller_.parameters().cables()));
+}
+
+void App::ApplyHomingStart(uint16_t controlword) {
+  const bool bit = (controlword & kCwHomingStart) != 0;
+  const bool rising = bit && !homing_start_bit_;
+  homing_start_bit_ = bit;
+  if (!bit) {
+    homing_.Interrupt();
+  } else if (rising && HomingMode() && controller_.configured() &&
+             drive_.state() == DriveState::kOperationEnabled) {
+    homing_.Start();
+  }
+  WriteHome();
+}
+
+void App::StepHoming(float dt) {
+  // Only while the drive pulls in homing mode: a fault, quick stop or
+  // disable ends the homing without a home.
+  if (!homing_.in_progress()) return;
+  if (drive_.state() != DriveState::kOperationEnabled || !HomingMode() ||
+      !controller_.configured()) {
+    homing_.Interrupt();
+    WriteHome();
+    return;
+  }
+  if (homing_.Step(controller_, board_.encoders, dt)) {
+    controller_.SetHomeCounts(homing_.counts());
+    od::Storage& v = values();
+    for (int i = 0; i < kMaxCables; ++i) {
+      v.home_encoder_counts[i] =
+          i < controller_.parameters().cables() ? homing_.counts()[i] : 0;
+    }
+    v.home_status = 1;
+  }
+  if (!homing_.in_progress()) WriteHome();
+}
+
+void App::WriteHome() {
+  od::Storage& v = values();
+  v.homing_result.state = static_cast<uint8_t>(homing_.state());
+  v.homing_result.fk_residual = homing_.residual_mm();
 }
 
 void App::ApplyInterpolationPeriod() {
@@ -274,11 +344,15 @@ void App::ControlStep(uint64_t now_us, uint32_t period_us) {
                    (in.drives_on && drive_.enable_count() != engaged_count_);
     in.tension = &m.tension;
     in.following = &controller_.following();
-    in.pose_known = m.fk_ran;
+    // In homing mode the pose is what the homing finds, not yet one to
+    // judge: no joint limits, and the FK residual is the homing's check
+    // (a refused home, not a fault).
+    in.pose_known = m.fk_ran && !HomingMode();
     in.fk_residual = m.fk_residual;
     in.joints = m.pose_known ? &m.joints : nullptr;
     present = safety_.Check(in, dt);
     WriteCableTelemetry(m, &values());
+    StepHoming(dt);
   } else {
     // Without parameters there are no thresholds: only the inputs that
     // need none.
@@ -349,6 +423,18 @@ void App::WriteStatus() {
   flags.target_reached = on && controller_.target_reached();
   flags.internal_limit = on && controller_.limited();
   flags.warning = param_error_ != ParamError::kOk;
+  // Homing mode's meaning of bits 10, 12 and 13 (CiA 402): 10 "target
+  // reached" once the homing is over (or not started), 12 attained, 13 an
+  // error (refused, not settled, too far).
+  const bool homing = on && HomingMode();
+  if (homing) {
+    const HomingState h = homing_.state();
+    flags.target_reached = !homing_.in_progress();
+    flags.homing_attained = h == HomingState::kAttained;
+    flags.homing_error = h == HomingState::kRefused ||
+                         h == HomingState::kNotSettled ||
+                         h == HomingState::kTooFar;
+  }
   v.statusword = drive_.Statusword(flags);
   // 0x603F, CiA 402's code of the last error: the latched fault's, else
   // that of the heartbeat loss whose 0x6007 reaction the drive is still in
@@ -359,7 +445,9 @@ void App::WriteStatus() {
                      ? Describe(kFaultHeartbeat).emcy_code
                      : uint16_t{0};
   v.modes_of_operation_display =
-      static_cast<int8_t>(on ? controller_.mode() : RequestedMode());
+      HomingMode()
+          ? kHomingModeOfOperation
+          : static_cast<int8_t>(on ? controller_.mode() : RequestedMode());
 }
 
 }  // namespace cdra::app

@@ -195,6 +195,8 @@ uint16_t DriveStateMachine::Statusword(const StatusFlags& flags) const {
   if (flags.warning) sw |= kSwWarning;
   if (flags.target_reached) sw |= kSwTargetReached;
   if (flags.internal_limit) sw |= kSwInternalLimit;
+  if (flags.homing_attained) sw |= kSwHomingAttained;
+  if (flags.homing_error) sw |= kSwHomingError;
   return static_cast<uint16_t>(sw);
 }
 

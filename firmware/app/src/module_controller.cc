@@ -47,6 +47,19 @@ void ModuleController::SetHome(const hal::Encoders& encoders) {
   for (int i = 0; i < home_cables_; ++i) home_counts_[i] = encoders.Counts(i);
 }
 
+void ModuleController::SetHomeCounts(const int32_t* counts) {
+  home_cables_ = params_.cables();
+  // The lengths move with the zero at once, so the rates see no jump (a
+  // homing sets the zero while the loops run).
+  for (int i = 0; i < home_cables_; ++i) {
+    const float home_mm = params_.geometry.home_length_mm[i];
+    m_.length(i) += units_.LengthMm(0, counts[i], home_mm) -
+                    units_.LengthMm(0, home_counts_[i], home_mm);
+    home_counts_[i] = counts[i];
+  }
+  rates_.Reset(m_.length);
+}
+
 void ModuleController::Sense(const hal::Encoders& encoders,
                              const hal::TensionSensors& sensors, float dt) {
   const int m = params_.cables();

@@ -5,7 +5,11 @@
 namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
-  return index >= od::kModuleIndex && index <= od::kTensionDistributionIndex;
+  return (index >= od::kModuleIndex &&
+          index <= od::kTensionDistributionIndex) ||
+         (index >= od::kHomeEncoderCountsIndex &&
+          index <= od::kHomingTensionGainIndex &&
+          index != od::kHomingResultIndex);
 }
 
 int16_t ToInt16(float value, float unit) {

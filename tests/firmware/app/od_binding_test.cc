@@ -74,6 +74,10 @@ TEST(OdBinding, OnlyTheConfigurationObjectsAreConfiguration) {
   EXPECT_TRUE(IsConfigurationIndex(0x2000));
   EXPECT_TRUE(IsConfigurationIndex(0x2016));
   EXPECT_TRUE(IsConfigurationIndex(0x2060));
+  EXPECT_TRUE(IsConfigurationIndex(0x2090));  // the home (homing.h)
+  EXPECT_TRUE(IsConfigurationIndex(0x2091));
+  EXPECT_TRUE(IsConfigurationIndex(0x2093));
+  EXPECT_FALSE(IsConfigurationIndex(0x2092));  // the homing's result
   EXPECT_FALSE(IsConfigurationIndex(0x2100));  // setpoints
   EXPECT_FALSE(IsConfigurationIndex(0x2200));  // telemetry
   EXPECT_FALSE(IsConfigurationIndex(0x6040));

@@ -136,10 +136,13 @@ TEST(ObjectDictionary, ChecksLimits) {
   // BOOLEAN is 0 or 1.
   EXPECT_EQ(Check(od, 0x2030, 4, uint8_t{1}), SdoAbort::kNone);
   EXPECT_EQ(Check(od, 0x2030, 4, uint8_t{2}), SdoAbort::kValueTooHigh);
-  // The real dictionary: INTEGER8 Modes of operation in [-3, -1].
+  // The real dictionary: INTEGER8 Modes of operation in [-3, 6] (6 homing;
+  // the application refuses 0..5, app.cc).
   od::Dictionary real;
   EXPECT_EQ(Check(real.od(), 0x6060, 0, int8_t{-3}), SdoAbort::kNone);
-  EXPECT_EQ(Check(real.od(), 0x6060, 0, int8_t{0}), SdoAbort::kValueTooHigh);
+  EXPECT_EQ(Check(real.od(), 0x6060, 0, int8_t{6}), SdoAbort::kNone);
+  EXPECT_EQ(Check(real.od(), 0x6060, 0, int8_t{7}), SdoAbort::kValueTooHigh);
+  EXPECT_EQ(Check(real.od(), 0x6060, 0, int8_t{-4}), SdoAbort::kValueTooLow);
   EXPECT_EQ(Check(real.od(), 0x2030, 1, uint32_t{0}), SdoAbort::kValueTooLow);
 }
 

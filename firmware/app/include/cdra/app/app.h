@@ -16,14 +16,17 @@
 // The role comes from parameters: the geometry objects of the dictionary
 // (saved with 0x1010); while they are unconfigured (joint type 0) the
 // factory geometry of the embedded default arm for the node id is used
-// (1 shoulder, 2 elbow, 3 wrist). At power-on the encoders' counts are the
-// home pose (§5.2.5a).
+// (1 shoulder, 2 elbow, 3 wrist). The home pose (§5.2.5a) is the stored
+// one (0x2090, 0x2091 = 1: the encoders are absolute) once the module has
+// been homed (0x6060 = 6, homing.h); until then the encoders' counts at
+// power-on.
 #ifndef CDRA_APP_APP_H_
 #define CDRA_APP_APP_H_
 
 #include <cstdint>
 
 #include "cdra/app/drive_state_machine.h"
+#include "cdra/app/homing.h"
 #include "cdra/app/module_controller.h"
 #include "cdra/app/od_binding.h"
 #include "cdra/app/safety_monitor.h"
@@ -56,6 +59,7 @@ class App : public canopen::NodeListener {
 
   const DriveStateMachine& drive() const { return drive_; }
   const ModuleController& controller() const { return controller_; }
+  const Homing& homing() const { return homing_; }
   const Scheduler& scheduler() const { return scheduler_; }
   canopen::Node& node() { return node_; }
   od::Storage& values() { return dictionary_.values(); }
@@ -99,6 +103,15 @@ class App : public canopen::NodeListener {
   void ApplyTensionSetpoint();
   void ApplyInterpolationPeriod();
   Mode RequestedMode() const;
+  // 0x6060 = 6: the controller pulls with the home tensions (mode -3's
+  // loops) and a homing can be started.
+  bool HomingMode() const;
+  // Controlword bit 4's edges in homing mode.
+  void ApplyHomingStart(uint16_t controlword);
+  // One homing step; sets the home when it is attained.
+  void StepHoming(float dt);
+  // 0x2092 from the homing.
+  void WriteHome();
 
   // Power the drives or not, as the state machine says.
   void Actuate(float dt);
@@ -118,6 +131,9 @@ class App : public canopen::NodeListener {
   PeriodicTask control_task_;
   PeriodicTask housekeeping_task_;
   ModuleController controller_;
+  Homing homing_;
+  bool homing_start_bit_ = false;  // controlword bit 4 as last written
+  bool homing_gains_ = false;      // the controller runs with 0x2093
   SafetyMonitor safety_;
   ParamError param_error_ = ParamError::kModule;
   bool heartbeat_fault_ = false;  // lost, with 0x6007 = 1 (a fault)

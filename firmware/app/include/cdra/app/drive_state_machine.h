@@ -95,6 +95,9 @@ inline constexpr uint16_t kCwSwitchOn = 1u << 0;
 inline constexpr uint16_t kCwEnableVoltage = 1u << 1;
 inline constexpr uint16_t kCwQuickStop = 1u << 2;  // 0 = quick stop
 inline constexpr uint16_t kCwEnableOperation = 1u << 3;
+// Bit 4 in homing mode: 0 -> 1 starts a homing, 1 -> 0 while one runs
+// interrupts it (CiA 402 "homing operation start").
+inline constexpr uint16_t kCwHomingStart = 1u << 4;
 inline constexpr uint16_t kCwFaultReset = 1u << 7;
 inline constexpr uint16_t kCwHalt = 1u << 8;
 
@@ -110,6 +113,9 @@ inline constexpr uint16_t kSwWarning = 1u << 7;
 inline constexpr uint16_t kSwRemote = 1u << 9;
 inline constexpr uint16_t kSwTargetReached = 1u << 10;
 inline constexpr uint16_t kSwInternalLimit = 1u << 11;
+// Homing mode's bits 12 and 13 (CiA 402; no meaning in cdra's other modes).
+inline constexpr uint16_t kSwHomingAttained = 1u << 12;
+inline constexpr uint16_t kSwHomingError = 1u << 13;
 
 // The command of controlword `cw`, given the previous controlword (for the
 // fault-reset edge). With bit 7 set the low bits are not a command.
@@ -117,9 +123,11 @@ DriveCommand DecodeControlword(uint16_t cw, uint16_t previous);
 
 // Status flags the application adds to the statusword.
 struct StatusFlags {
-  bool target_reached = false;  // bit 10: cables within the target window
-  bool internal_limit = false;  // bit 11: a tension or speed limit clipped
-  bool warning = false;         // bit 7
+  bool target_reached = false;   // bit 10: cables within the target window
+  bool internal_limit = false;   // bit 11: a tension or speed limit clipped
+  bool warning = false;          // bit 7
+  bool homing_attained = false;  // bit 12 (homing mode)
+  bool homing_error = false;     // bit 13 (homing mode)
 };
 
 class DriveStateMachine {

@@ -74,6 +74,10 @@ class ModuleController {
 
   // The encoders' current counts are the home pose from now on.
   void SetHome(const hal::Encoders& encoders);
+  // These counts (one per cable) are the home pose from now on: a homing's
+  // (homing.h), or the stored one (0x2090) of absolute encoders.
+  void SetHomeCounts(const int32_t* counts);
+  int32_t home_counts(int cable) const { return home_counts_[cable]; }
 
   // Reads encoders and tension sensors; dt is the time since the last call.
   void Sense(const hal::Encoders& encoders, const hal::TensionSensors& sensors,

@@ -22,8 +22,9 @@ inline constexpr float kLengthUnitMm = 0.01f;
 inline constexpr float kTensionUnitN = 0.01f;
 inline constexpr float kAngleUnitRad = 1e-4f;
 
-// The configuration objects 0x2000-0x2070: read by ReadParameters, refused
-// (SDO 0x08000022) while the drives are on.
+// The configuration objects 0x2000-0x2070 (read by ReadParameters) and the
+// home, 0x2090, 0x2091, 0x2093 (homing.h): refused (SDO 0x08000022) while
+// the drives are on, applied when written.
 bool IsConfigurationIndex(uint16_t index);
 
 Parameters ReadParameters(const od::Storage& v);
