@@ -88,6 +88,7 @@ def up(
     folder: Path | None = None,
     allow_lan: bool = False,
     state_files: bool = False,
+    homing_clamps: bool = False,
     timeout: float = 10.0,
 ) -> SimState:
     """Starts the three module controllers of the default arm and waits until each has booted."""
@@ -123,6 +124,8 @@ def up(
                 args += ["--truth", str(Path(truth).resolve())]
             if state_files:
                 args += ["--state-file", str(folder / f"node-{node_id}.state.json")]
+            if homing_clamps:
+                args.append("--homing-clamps")
             with log.open("wb") as out:
                 proc = subprocess.Popen(
                     args,

@@ -125,3 +125,27 @@ def test_monitor_is_live_on_a_terminal(monkeypatch: pytest.MonkeyPatch) -> None:
     text = out.getvalue()
     assert text.count("cdra monitor  virtual") >= 2  # redrawn in place (rich.live), not printed once
     assert "\x1b[2K" in text or "\x1b[1A" in text  # cursor control of the redraws
+
+
+def test_home_bad_input_is_one_line_before_anything_moves() -> None:
+    closed = ["--interface", "socketcan", "--channel", "no-such-can"]
+    expected = "expected a module name (shoulder, elbow, wrist) or a node id 1..127, got 'knee'"
+    assert expected in one_error("home", *closed, "--module", "knee")
+    assert "argument --timeout: expected a positive number, got '0'" in one_error("home", *EMPTY, "--timeout", "0")
+    assert "node 9 does not answer" in one_error("home", *EMPTY, "--module", "9", "--sdo-timeout", "0.05")
+
+
+def test_home_reasons_name_the_module_and_say_nothing_was_stored() -> None:
+    from cdra.bus.homing import HomeResult, HomingState
+
+    def result(state: HomingState, residual: float = 0.0) -> HomeResult:
+        return HomeResult(1, "shoulder", str(state), residual, 2.0, [0] * 6, False, False, [0.0] * 3, [], 1.0)
+
+    refused = result(HomingState.REFUSED, 2.556).reason()
+    assert refused == (
+        "node 1 (shoulder): FK residual 2.556 mm above the limit 2 mm (0x2060 sub 4): home not set, nothing stored"
+    )
+    assert "did not come to rest" in result(HomingState.NOT_SETTLED).reason()
+    assert "not held in its homing clamps" in result(HomingState.TOO_FAR).reason()
+    assert result(HomingState.INTERRUPTED).reason().endswith("homing interrupted: home not set, nothing stored")
+    assert not result(HomingState.REFUSED).attained and result(HomingState.ATTAINED).attained

@@ -18,6 +18,7 @@ from cdra.bus.config import BusConfig, resolve
 from cdra.bus.connection import ArmBus, connect
 from cdra.bus.drive import DriveState, decode_statusword
 from cdra.bus.errors import BusError, NoBusError, NoSuchNodeError, ParameterError, RuntimeFault, SdoAbort
+from cdra.bus.homing import HomeResult, home_nodes
 from cdra.bus.motion import MoveResult, move_node
 from cdra.bus.network import Emcy
 from cdra.bus.node import Identity, ModuleNode, Telemetry
@@ -28,6 +29,7 @@ __all__ = [
     "BusError",
     "DriveState",
     "Emcy",
+    "HomeResult",
     "Identity",
     "ModuleNode",
     "MoveResult",
@@ -39,6 +41,7 @@ __all__ = [
     "Telemetry",
     "connect",
     "decode_statusword",
+    "home_nodes",
     "move_node",
     "resolve",
 ]

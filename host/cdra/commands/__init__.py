@@ -1,5 +1,5 @@
 """The bus commands of `cdra` (docs/bus.md), one module per group: scan (scan, status), drive
-(enable, disable, reset, quickstop), nmt, params, move, monitor and sim; common holds what they
+(enable, disable, reset, quickstop), nmt, params, move, home, monitor and sim; common holds what they
 share.
 
 `register(subparsers)` adds them to the `cdra` parser; each sets `bus_handler`, which
@@ -16,11 +16,24 @@ import sys
 from typing import Any, TextIO
 
 from cdra.bus import BusError, RuntimeFault
-from cdra.commands import drive, monitor, move, nmt, params, scan, sim
+from cdra.commands import drive, home, monitor, move, nmt, params, scan, sim
 from cdra.commands.common import one_line
 
-BUS_COMMANDS = ("scan", "status", "enable", "disable", "reset", "quickstop", "nmt", "params", "move", "monitor", "sim")
-GROUPS = (scan, drive, nmt, params, move, monitor, sim)  # in the order of BUS_COMMANDS
+BUS_COMMANDS = (
+    "scan",
+    "status",
+    "enable",
+    "disable",
+    "reset",
+    "quickstop",
+    "nmt",
+    "params",
+    "move",
+    "home",
+    "monitor",
+    "sim",
+)
+GROUPS = (scan, drive, nmt, params, move, home, monitor, sim)  # in the order of BUS_COMMANDS
 
 
 class BusInputError(ValueError):

@@ -25,6 +25,11 @@ def register(sub: Any) -> None:
     clock.add_argument("--clock-scale", type=positive, metavar="X", help="virtual time runs X times wall time")
     s_up.add_argument("--allow-lan", action="store_true", help="let a udp_multicast bus onto the local network")
     s_up.add_argument("--state-files", action="store_true", help="each sim writes its true plant state (JSON)")
+    s_up.add_argument(
+        "--homing-clamps",
+        action="store_true",
+        help="the homing clamps on the shoulder and wrist, the elbow's hard stop (for cdra home: docs/homing.md)",
+    )
     s_up.add_argument("--timeout", type=positive, default=10.0, metavar="S", help="boot timeout (10 s)")
     ssub.add_parser("down", help="stop them")
     ssub.add_parser("status", help="are they running, on which bus")
@@ -52,6 +57,7 @@ def _up(args: argparse.Namespace, folder: Path | None, stdout: TextIO) -> int:
         folder=folder,
         allow_lan=args.allow_lan,
         state_files=args.state_files,
+        homing_clamps=args.homing_clamps,
         timeout=args.timeout,
     )
     if args.json:
