@@ -21,6 +21,8 @@ SW_WARNING = 1 << 7
 SW_REMOTE = 1 << 9
 SW_TARGET_REACHED = 1 << 10
 SW_INTERNAL_LIMIT = 1 << 11
+SW_HOMING_ATTAINED = 1 << 12  # homing mode only (docs/homing.md)
+SW_HOMING_ERROR = 1 << 13
 
 
 class DriveState(enum.Enum):
@@ -60,7 +62,13 @@ def decode_statusword(statusword: int) -> DriveState | None:
 
 def statusword_flags(statusword: int) -> list[str]:
     """The extra bits a statusword carries, by name."""
-    names = ((SW_WARNING, "warning"), (SW_TARGET_REACHED, "target reached"), (SW_INTERNAL_LIMIT, "internal limit"))
+    names = (
+        (SW_WARNING, "warning"),
+        (SW_TARGET_REACHED, "target reached"),
+        (SW_INTERNAL_LIMIT, "internal limit"),
+        (SW_HOMING_ATTAINED, "homing attained"),
+        (SW_HOMING_ERROR, "homing error"),
+    )
     return [name for bit, name in names if statusword & bit]
 
 

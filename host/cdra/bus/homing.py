@@ -28,8 +28,6 @@ if TYPE_CHECKING:
 HOMING_MODE = 6  # Modes of operation (CiA 402)
 HOMING_METHOD = -1  # Homing method 0x6098: cdra's tension equilibrium
 CW_HOMING_START = CW_ENABLE_OPERATION | 1 << 4  # controlword bit 4: homing operation start
-SW_HOMING_ATTAINED = 1 << 12
-SW_HOMING_ERROR = 1 << 13
 POLL_S = 0.05
 
 
