@@ -188,6 +188,27 @@ TEST(Homing, AModuleOutOfItsClampsTravelsTooFarAndGetsNoHome) {
   EXPECT_EQ(h.Read(kHomeStatus, 0), 0u);
 }
 
+TEST(Homing, AModuleThatNeverComesToRestGetsNoHome) {
+  AppHarness h(testing::kShoulder);  // the ideal board: sensors echo motors
+  h.Boot();
+  EXPECT_EQ(h.Set<int8_t>(0x6060, 0, kHomingModeOfOperation), 0u);
+  h.Enable();
+  h.Controlword(0x1F);
+  // Cable 1 keeps moving by 20 counts (0.08 mm, over the settle band) to and
+  // fro: never at rest, never far.
+  const int32_t c = h.encoders.counts[0];
+  int ms = 0;
+  for (; ms < 25000 && h.app->homing().in_progress(); ms += 10) {
+    h.encoders.counts[0] = c + ((ms / 10) % 2 == 0 ? 20 : 0);
+    h.Run(10);
+  }
+  EXPECT_EQ(h.Read(kHomingResult, 1),
+            static_cast<uint32_t>(HomingState::kNotSettled));
+  EXPECT_NEAR(ms * 1e-3f, Homing::kTimeoutS, 0.05f);
+  EXPECT_TRUE(h.Statusword() & kSwHomingError);
+  EXPECT_EQ(h.Read(kHomeStatus, 0), 0u);
+}
+
 TEST(Homing, ClearingBit4InterruptsItWithoutAHome) {
   ClampedShoulder s;
   AppHarness& h = s.h;
