@@ -43,6 +43,16 @@ emcy:
     item: none
     value: none
     when: at boot, both stored parameter copies failed their CRC; factory defaults loaded
+  - code: 0x6100
+    name: loop_overrun
+    register: [generic]
+    fault: true
+    item: none
+    value: {type: real32, unit: control periods}
+    when: while the drives are on, the 1 kHz control step missed its deadline past the
+      overrun budget (0x2080 sub 1, 2), so the loops left the cables uncommanded that long;
+      a single step late by more than sub 1 periods, or lateness repeated faster than the
+      budget drains (value = the missed periods counted)
   - code: 0x6320
     name: parameter_error
     register: [generic, device_profile]
@@ -216,4 +226,4 @@ sdo_abort:
     when: 0x1010 or 0x1011 written with a value other than the 'save' or 'load' signature
   - code: 0x08000022
     name: device_state
-    when: a configuration object (0x2000-0x2060, PERSIST_APP) written while operation is enabled
+    when: a configuration object (0x2000-0x2080, PERSIST_APP) written while operation is enabled

@@ -382,6 +382,7 @@ def emcy_vectors() -> list[dict]:
     cases = [
         ("error-reset", 0x0000, "error_reset", 0x00, 0, bytes(4), None),
         ("storage-invalid", 0x5530, "storage_invalid", 0x01, 0, bytes(4), None),
+        ("loop-overrun", 0x6100, "loop_overrun", 0x01, 0, f32(12.0), 12.0),
         ("parameter-error", 0x6320, "parameter_error", 0x21, 0, bytes(4), None),
         ("can-overrun", 0x8110, "can_overrun", 0x11, 0, bytes(4), None),
         ("can-error-passive", 0x8120, "can_error_passive", 0x11, 0, bytes(4), None),

@@ -19,7 +19,7 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -271,6 +271,24 @@ STATS = Stats()
 NODES = (1, 2, 3)
 
 
+# The cdra-sim options that make a fault happen (boards/sim/README.md), each with a value: a
+# power cycle drops them unless asked for again.
+TEST_OPTIONS = (b"--stall-at", b"--stall-ms")
+
+
+def _without_test_options(args: list[bytes]) -> list[bytes]:
+    out: list[bytes] = []
+    skip = False
+    for a in args:
+        if skip:
+            skip = False
+        elif a in TEST_OPTIONS:
+            skip = True
+        elif a.split(b"=", 1)[0] not in TEST_OPTIONS:
+            out.append(a)
+    return out
+
+
 @dataclass
 class Sims:
     transport: Transport
@@ -300,12 +318,14 @@ class Sims:
     def alive(self) -> dict[int, bool]:
         return {n["node"]: sim_state.is_sim_process(n["pid"]) for n in self.state["nodes"]}
 
-    def power_cycle(self, node: int, arm: cdra.bus.ArmBus) -> None:
+    def power_cycle(self, node: int, arm: cdra.bus.ArmBus, test_args: Sequence[str] = ()) -> None:
         """Stops one sim and starts it again with the same command line: a power cycle of that
-        module controller (its plant back at the home pose, its storage file kept)."""
+        module controller (its plant back at the home pose, its storage file kept). `test_args`
+        replace the test options of the previous command line (TEST_OPTIONS, e.g. a stall)."""
         entry = next(n for n in self.state["nodes"] if n["node"] == node)
         pid = entry["pid"]
-        args = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[:-1]
+        args = _without_test_options(Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[:-1])
+        args += [a.encode() for a in test_args]
         assert sim_state.is_sim_process(pid), f"node {node}'s sim died (pid {pid})"
         os.kill(pid, signal.SIGTERM)
         end = time.monotonic() + 5.0

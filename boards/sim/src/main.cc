@@ -134,6 +134,10 @@ int Run(const Options& o) {
                  static_cast<uint8_t>(o.node_id), *port, storage, estop);
   if (!o.quiet) std::fprintf(stderr, "%s\n", Describe(o, sim.plant()).c_str());
 
+  if (o.stall_at_s >= 0.0) {
+    sim.StallAt(static_cast<uint64_t>(o.stall_at_s * 1e6),
+                static_cast<uint64_t>(o.stall_ms * 1e3));
+  }
   Pacer pacer(o.clock_scale);
   pacer.Anchor(WallMicros(), sim.now_us());
   sim.Start();

@@ -63,6 +63,10 @@ on a virtual CAN bus. See boards/sim/README.md.
   --duration S           stop after S seconds of virtual time
   --state-file FILE      write the true plant state (JSON) there every 0.1 s
                          of virtual time
+  --stall-at S           a test of the loop-overrun fault: at S seconds of
+                         virtual time the firmware stops running (its control
+                         step stalls) for --stall-ms while the plant goes on
+  --stall-ms MS          the stall's length in ms of virtual time (default 50)
   --quiet                no start and stop messages on stderr
   --help                 this text
 
@@ -111,10 +115,10 @@ bool ParseOptions(int argc, const char* const* argv,
       continue;
     }
     static const char* const kWithValue[] = {
-        "--node-id",   "--module",        "--interface", "--channel",
-        "--port",      "--truth",         "--clock",     "--clock-scale",
-        "--storage",   "--tension-noise", "--seed",      "--duration",
-        "--state-file"};
+        "--node-id",    "--module",        "--interface", "--channel",
+        "--port",       "--truth",         "--clock",     "--clock-scale",
+        "--storage",    "--tension-noise", "--seed",      "--duration",
+        "--state-file", "--stall-at",      "--stall-ms"};
     bool known = false;
     for (const char* name : kWithValue) known = known || arg == name;
     if (!known) {
@@ -207,6 +211,20 @@ bool ParseOptions(int argc, const char* const* argv,
       o->duration_s = x;
     } else if (arg == "--state-file") {
       o->state_file = value;
+    } else if (arg == "--stall-at") {
+      if (!ParseDouble(value, &x) || x < 0.0) {
+        *error =
+            "--stall-at must be a number of seconds >= 0, not '" + value + "'";
+        return false;
+      }
+      o->stall_at_s = x;
+    } else if (arg == "--stall-ms") {
+      if (!ParseDouble(value, &x) || x <= 0.0) {
+        *error =
+            "--stall-ms must be a positive number of ms, not '" + value + "'";
+        return false;
+      }
+      o->stall_ms = x;
     }
   }
   if (o->node_id == 0) {

@@ -4,7 +4,8 @@
 //            [--port P] [--truth FILE] [--clock realtime|fast]
 //            [--clock-scale X] [--realtime] [--fast] [--storage FILE]
 //            [--tension-noise N] [--seed S] [--duration S]
-//            [--state-file FILE] [--quiet] [--help]
+//            [--state-file FILE] [--stall-at S] [--stall-ms MS]
+//            [--quiet] [--help]
 #ifndef CDRA_BOARDS_SIM_OPTIONS_H_
 #define CDRA_BOARDS_SIM_OPTIONS_H_
 
@@ -27,8 +28,10 @@ struct Options {
   std::string storage;       // parameter storage file
   double tension_noise_n = 0.0;
   uint32_t seed = 1;
-  double duration_s = 0.0;  // virtual seconds; 0: until signalled
-  std::string state_file;   // true plant state, rewritten every 0.1 s
+  double duration_s = 0.0;   // virtual seconds; 0: until signalled
+  std::string state_file;    // true plant state, rewritten every 0.1 s
+  double stall_at_s = -1.0;  // virtual s of the firmware stall; < 0: none
+  double stall_ms = 50.0;    // how long the firmware stalls then
   bool quiet = false;
   bool help = false;
 };

@@ -18,7 +18,7 @@ Simulation::Simulation(const core::ModuleGeometry<double>& truth_mm,
 void Simulation::AdvanceTo(uint64_t t_us) {
   while (plant_.time_us() + plant_.step_us() <= t_us) {
     plant_.Step();
-    app_.Step();
+    if (!Stalled()) app_.Step();
   }
 }
 

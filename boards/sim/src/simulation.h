@@ -35,9 +35,23 @@ class Simulation {
 
   // One pass of the firmware's main loop at the current virtual time, so
   // that frames just received are handled without waiting for a plant step.
-  void PollFirmware() { app_.Step(); }
+  void PollFirmware() {
+    if (!Stalled()) app_.Step();
+  }
+
+  // A test of the loop-overrun fault (--stall-at): from virtual time
+  // `at_us` the firmware's main loop does not run for `for_us`, as if one
+  // control step had taken that long, while the plant goes on with the
+  // motor torques last written.
+  void StallAt(uint64_t at_us, uint64_t for_us) {
+    stall_from_us_ = at_us;
+    stall_until_us_ = at_us + for_us;
+  }
 
   uint64_t now_us() const { return plant_.time_us(); }
+  bool Stalled() const {
+    return now_us() >= stall_from_us_ && now_us() < stall_until_us_;
+  }
   const ModulePlant& plant() const { return plant_; }
   const app::App& app() const { return app_; }
 
@@ -48,6 +62,8 @@ class Simulation {
   PlantTensionSensors sensors_;
   PlantClock clock_;
   app::App app_;
+  uint64_t stall_from_us_ = 0;
+  uint64_t stall_until_us_ = 0;  // no stall while equal to stall_from_us_
 };
 
 }  // namespace cdra::sim

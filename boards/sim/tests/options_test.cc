@@ -27,6 +27,7 @@ TEST(OptionsTest, DefaultsFollowTheNodeId) {
   EXPECT_EQ(o.clock_scale, 1.0);
   EXPECT_EQ(o.storage, "/run/x/node-2.nvm");
   EXPECT_TRUE(o.truth.empty());
+  EXPECT_LT(o.stall_at_s, 0.0);  // no stall
 }
 
 TEST(OptionsTest, ReadsEveryOption) {
@@ -37,7 +38,8 @@ TEST(OptionsTest, ReadsEveryOption) {
                      "t.txt",       "--clock-scale",   "0.1",   "--storage",
                      "s.nvm",       "--tension-noise", "0.2",   "--seed",
                      "9",           "--duration",      "2.5",   "--state-file",
-                     "st.json",     "--quiet"},
+                     "st.json",     "--stall-at",      "1.5",   "--stall-ms",
+                     "20",          "--quiet"},
                     &o, &error))
       << error;
   EXPECT_EQ(o.node_id, 7);
@@ -51,6 +53,8 @@ TEST(OptionsTest, ReadsEveryOption) {
   EXPECT_EQ(o.seed, 9u);
   EXPECT_EQ(o.duration_s, 2.5);
   EXPECT_EQ(o.state_file, "st.json");
+  EXPECT_EQ(o.stall_at_s, 1.5);
+  EXPECT_EQ(o.stall_ms, 20.0);
   EXPECT_TRUE(o.quiet);
   ASSERT_TRUE(
       Parse({"--node-id", "1", "--interface", "socketcan"}, &o, &error));
@@ -92,6 +96,8 @@ TEST(OptionsTest, BadCommandLinesSayWhy) {
       {"--node-id", "1", "--duration", "0"},
       {"--node-id", "1", "--tension-noise", "-0.1"},
       {"--node-id", "1", "--port", "70000"},
+      {"--node-id", "1", "--stall-at", "-1"},
+      {"--node-id", "1", "--stall-ms", "0"},
       {"--node-id", "1", "--fast=1"},
       {"--node-id", "1", "--channel"},
       {"--node-id", "1", "--bogus"},

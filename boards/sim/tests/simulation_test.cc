@@ -149,6 +149,25 @@ TEST(SimulationTest, BootsWithBootUpThenHeartbeatsOnTheVirtualClock) {
   }
 }
 
+// --stall-at: the firmware's main loop stops for the stall while the plant
+// runs on, so its scheduler finds the control task that many periods late.
+TEST(SimulationTest, AStallHoldsTheFirmwareWhileThePlantRunsOn) {
+  FakeStorage storage(kStorageBytes);
+  Bench b(core::kShoulder, &storage);
+  b.sim().Start();
+  b.Run(0.1);
+  EXPECT_EQ(b.sim().app().scheduler().Stats(0).overruns, 0u);
+  const uint64_t at = b.sim().now_us() + 5000;
+  b.sim().StallAt(at, 20000);
+  b.Run(0.1);
+  EXPECT_EQ(b.sim().now_us(), at + 95000);
+  const uint32_t missed = b.sim().app().scheduler().Stats(0).overruns;
+  EXPECT_GE(missed, 19u);  // 20 periods without a step, within one
+  EXPECT_LE(missed, 20u);
+  b.sim().PollFirmware();
+  EXPECT_EQ(b.sim().app().scheduler().Stats(0).overruns, missed);  // once
+}
+
 class ClosedLoopTest : public ::testing::TestWithParam<int> {};
 
 // The joint targets of the move, well inside the modules' workspaces.

@@ -41,7 +41,7 @@ App::App(const hal::Board& board, const AppConfig& config)
 void App::Start() {
   node_.Start();  // loads the parameters: OnReset(kNode)
   drive_.InitialisationDone();
-  scheduler_.Add(&control_task_, config_.control_period_us);
+  control_task_id_ = scheduler_.Add(&control_task_, config_.control_period_us);
   scheduler_.Add(&housekeeping_task_, config_.housekeeping_period_us);
   started_ = true;
   WriteStatus();
@@ -262,6 +262,10 @@ void App::ControlStep(uint64_t now_us, uint32_t period_us) {
   SafetyInputs in;
   in.estop = board_.estop.Asserted();
   in.heartbeat_fault = heartbeat_fault_;
+  // The scheduler counted this step's missed periods before running it.
+  const uint32_t overruns = scheduler_.Stats(control_task_id_).overruns;
+  in.missed_periods = overruns - control_overruns_;
+  control_overruns_ = overruns;
   FaultSet present = 0;
   if (controller_.configured()) {
     controller_.Sense(board_.encoders, board_.tension, dt);

@@ -5,7 +5,7 @@
 namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
-  return index >= od::kModuleIndex && index <= od::kTensionDistributionIndex;
+  return index >= od::kModuleIndex && index <= od::kControlTimingIndex;
 }
 
 int16_t ToInt16(float value, float unit) {
@@ -54,6 +54,8 @@ Parameters ReadParameters(const od::Storage& v) {
               l.fk_residual_limit};
   const od::TensionDistribution& d = v.tension_distribution;
   p.distribution = {d.lower_tension_level};
+  const od::ControlTiming& t = v.control_timing;
+  p.timing = {t.overrun_limit, t.overrun_drain_interval};
   return p;
 }
 

@@ -84,6 +84,10 @@ ParamError CheckDistribution(const DistributionParams& d, float min_tension,
   return ok ? ParamError::kOk : ParamError::kDistribution;
 }
 
+ParamError CheckTiming(const TimingParams& t) {
+  return t.overrun_drain_steps >= 1 ? ParamError::kOk : ParamError::kTiming;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -104,6 +108,8 @@ const char* ToString(ParamError e) {
       return "limits (0x2060)";
     case ParamError::kDistribution:
       return "tension distribution (0x2070)";
+    case ParamError::kTiming:
+      return "control timing (0x2080): overrun drain interval";
   }
   return "unknown";
 }
@@ -121,6 +127,7 @@ ParamError Validate(const Parameters& p) {
     e = CheckDistribution(p.distribution, p.limits.min_tension_n,
                           p.CommandMaxTension());
   }
+  if (e == ParamError::kOk) e = CheckTiming(p.timing);
   return e;
 }
 

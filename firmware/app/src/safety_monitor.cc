@@ -1,6 +1,7 @@
 #include "cdra/app/safety_monitor.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace cdra::app {
 
@@ -8,7 +9,9 @@ SafetyMonitor::SafetyMonitor(const Parameters& p)
     : low_n_(kTensionLowFraction * p.limits.min_tension_n),
       high_n_((1.0f + kTensionHighMargin) * p.limits.max_tension_n),
       following_mm_(p.limits.following_error_mm),
-      residual_mm_(p.limits.fk_residual_mm) {
+      residual_mm_(p.limits.fk_residual_mm),
+      overrun_limit_(p.timing.overrun_limit),
+      overrun_drain_steps_(p.timing.overrun_drain_steps) {
   for (int k = 0; k < 3; ++k) {
     lower_[k] = p.geometry.lower_rad[k] - kJointLimitMarginRad;
     upper_[k] = p.geometry.upper_rad[k] + kJointLimitMarginRad;
@@ -74,10 +77,35 @@ void SafetyMonitor::CheckTakeUp(const core::CableVector<float>& t,
   Record(kFaultTensionLow, static_cast<uint8_t>(slackest + 1), t(slackest));
 }
 
+void SafetyMonitor::CheckOverrun(uint32_t missed, bool drives_on,
+                                 FaultSet* present) {
+  if (!drives_on) {
+    overrun_level_ = 0;
+    overrun_steps_ = 0;
+    return;
+  }
+  // Saturating: a stall of days must not wrap the count to a small one.
+  overrun_level_ = missed > UINT32_MAX - overrun_level_
+                       ? UINT32_MAX
+                       : overrun_level_ + missed;
+  if (overrun_level_ > overrun_limit_) {
+    *present |= kFaultLoopOverrun;
+    Record(kFaultLoopOverrun, 0, static_cast<float>(overrun_level_));
+    overrun_level_ = 0;
+    overrun_steps_ = 0;
+    return;
+  }
+  if (++overrun_steps_ >= overrun_drain_steps_) {
+    overrun_steps_ = 0;
+    if (overrun_level_ > 0) --overrun_level_;
+  }
+}
+
 FaultSet SafetyMonitor::Check(const SafetyInputs& in, float dt) {
   FaultSet present = 0;
   if (in.estop) present |= kFaultEStop;
   if (in.heartbeat_fault) present |= kFaultHeartbeat;
+  CheckOverrun(in.missed_periods, in.drives_on, &present);
   if (in.tension != nullptr) {
     CheckTension(*in.tension, in.operation_enabled && !in.taking_up, dt,
                  &present);

@@ -199,6 +199,38 @@ TEST(App, TheEStopFaultsUntilReleasedAndReset) {
   EXPECT_EQ(h.Read(0x1001, 0), 0u);
 }
 
+// A control step that misses its deadlines (the main loop stalled: here
+// the clock jumps with no step) is the fault loop_overrun past the budget
+// of 0x2080: the drives go off as for every fault, with EMCY 0x6100 naming
+// the missed periods, and a fault reset clears it at once. A stall within
+// the budget is no fault.
+TEST(App, AStalledControlStepIsALoopOverrunFault) {
+  AppHarness h(1);
+  h.Boot();
+  h.Enable();
+  h.Run(5);
+  const size_t before = h.can.sent.size();
+  h.clock.Advance(10'000);  // 10 periods missed: the default limit
+  h.Run(2);
+  EXPECT_TRUE(h.motors.enabled);
+  EXPECT_TRUE(h.EmcyCodes(before).empty());
+  h.clock.Advance(30'000);  // 30 more, before any drained
+  h.Run(2);
+  EXPECT_FALSE(h.motors.enabled);
+  EXPECT_EQ(Masked(h.Statusword()), 0x0208);
+  EXPECT_EQ(h.Read(0x603F, 0), 0x6100u);
+  const std::vector<testing::SentFrame> emcy = h.SentWithId(0x81, before);
+  ASSERT_EQ(emcy.size(), 1u);
+  float missed = 0.0f;
+  std::memcpy(&missed, emcy[0].frame.data + 4, sizeof(missed));
+  EXPECT_EQ(testing::Hex(emcy[0].frame).substr(0, 8), "00610100");
+  EXPECT_GT(missed, 30.0f);  // 30 and what was left of the first 10
+  EXPECT_LE(missed, 40.0f);
+  h.Controlword(0x00);
+  h.Controlword(0x80);
+  EXPECT_EQ(Masked(h.Statusword()), 0x0240);
+}
+
 // Lets the host heartbeat (0x77F) lapse after one last beat; returns the
 // time of that beat.
 uint64_t LastHostHeartbeat(AppHarness& h) {

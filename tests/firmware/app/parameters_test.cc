@@ -109,6 +109,9 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
        ParamError::kLimits},
       {"no residual limit", [](Parameters* p) { p->limits.fk_residual_mm = 0; },
        ParamError::kLimits},
+      {"overrun never drains",
+       [](Parameters* p) { p->timing.overrun_drain_steps = 0; },
+       ParamError::kTiming},
   };
   for (const Case& c : cases) {
     Parameters p = good;

@@ -195,5 +195,68 @@ TEST(SafetyMonitor, JointLimitsWithAMarginWhileDriven) {
   EXPECT_EQ(s.Check(x.in, kDt), kFaultJointLimit);
 }
 
+// The overrun budget (0x2080, defaults 10 and 100): one step late by the
+// limit is tolerated, one later than that faults at once, with the count.
+TEST(SafetyMonitor, OneStepTooLateIsALoopOverrun) {
+  const Parameters p = FactoryParameters(testing::kShoulder);
+  const uint32_t limit = p.timing.overrun_limit;
+  ASSERT_GT(limit, 0u);
+  SafetyMonitor s(p);
+  Inputs x(6);
+  x.in.missed_periods = limit;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
+  x.in.missed_periods = 0;
+  for (uint32_t k = 0; k < limit * p.timing.overrun_drain_steps; ++k) {
+    ASSERT_EQ(s.Check(x.in, kDt), 0);
+  }
+  x.in.missed_periods = limit + 1;
+  EXPECT_EQ(s.Check(x.in, kDt), kFaultLoopOverrun);
+  EXPECT_EQ(s.Detail(kFaultLoopOverrun).value, static_cast<float>(limit + 1));
+  // An event: the next step on time has no fault (a reset clears it).
+  x.in.missed_periods = 0;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
+}
+
+// Lateness that keeps coming faster than the bucket drains faults too,
+// though no single step is late by the limit; slower than that it never
+// does.
+TEST(SafetyMonitor, RepeatedLatenessUsesUpTheBudget) {
+  const Parameters p = FactoryParameters(testing::kShoulder);
+  const uint32_t drain = p.timing.overrun_drain_steps;
+  ASSERT_GT(drain, 2u);
+  Inputs x(6);
+  SafetyMonitor slow(p);  // one missed period every drain steps
+  for (int k = 0; k < 100000; ++k) {
+    x.in.missed_periods = k % drain == 0 ? 1 : 0;
+    ASSERT_EQ(slow.Check(x.in, kDt), 0) << k;
+  }
+  SafetyMonitor fast(p);  // one every drain / 2 steps
+  int tripped = -1;
+  for (int k = 0; k < 100000 && tripped < 0; ++k) {
+    x.in.missed_periods = k % (drain / 2) == 0 ? 1 : 0;
+    if (fast.Check(x.in, kDt) == kFaultLoopOverrun) tripped = k;
+  }
+  EXPECT_GT(tripped, 0);
+  // 2 in, 1 out per drain steps: the limit's slack lasts limit drains.
+  EXPECT_NEAR(tripped, static_cast<double>(p.timing.overrun_limit) * drain,
+              drain);
+}
+
+// With the drives off nothing is driven: no fault, and nothing carried
+// over into the next enable.
+TEST(SafetyMonitor, NoOverrunFaultWithTheDrivesOff) {
+  const Parameters p = FactoryParameters(testing::kShoulder);
+  SafetyMonitor s(p);
+  Inputs x(6);
+  x.in.drives_on = false;
+  x.in.operation_enabled = false;
+  x.in.missed_periods = 1000;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
+  x.in.drives_on = true;
+  x.in.operation_enabled = true;
+  x.in.missed_periods = p.timing.overrun_limit;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
+}
+
 }  // namespace
 }  // namespace cdra::app

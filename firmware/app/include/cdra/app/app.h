@@ -122,6 +122,8 @@ class App : public canopen::NodeListener {
   ParamError param_error_ = ParamError::kModule;
   bool heartbeat_fault_ = false;  // lost, with 0x6007 = 1 (a fault)
   bool started_ = false;
+  int control_task_id_ = 0;
+  uint32_t control_overruns_ = 0;  // the control task's overruns seen so far
   uint64_t last_control_us_ = 0;
   uint32_t engaged_count_ = 0;  // drive_.enable_count() at the last Engage
   FaultSet reported_ = 0;       // faults whose EMCY is active

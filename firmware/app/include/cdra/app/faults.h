@@ -21,11 +21,12 @@ enum Fault : uint16_t {
   kFaultJointLimit = 1u << 5,   // a measured joint angle out of its limits
   kFaultFollowing = 1u << 6,    // a cable's length error too large
   kFaultParameters = 1u << 7,   // enable asked with an unusable config
+  kFaultLoopOverrun = 1u << 8,  // the control step missed its deadlines
 };
 
 using FaultSet = uint16_t;
 
-inline constexpr int kFaultCount = 8;
+inline constexpr int kFaultCount = 9;
 
 inline constexpr Fault FaultBit(int k) { return static_cast<Fault>(1u << k); }
 
@@ -60,6 +61,9 @@ constexpr FaultInfo Describe(Fault f) {
     case kFaultParameters:
       return {canopen::kEmcyParameterError,
               canopen::kEmcyParameterErrorRegister, "parameter_error"};
+    case kFaultLoopOverrun:
+      return {canopen::kEmcyLoopOverrun, canopen::kEmcyLoopOverrunRegister,
+              "loop_overrun"};
   }
   return {0x1000, canopen::kErrorGeneric, "generic"};
 }

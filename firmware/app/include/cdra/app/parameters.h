@@ -104,6 +104,15 @@ struct DistributionParams {
   float lower_level_n;
 };
 
+// 0x2080: the overrun budget of the control step (safety_monitor.h, Loop
+// overrun): a leaky bucket that each missed control period fills by one and
+// each `overrun_drain_steps` steps drain by one; more than `overrun_limit`
+// in it is the fault.
+struct TimingParams {
+  uint16_t overrun_limit;        // periods; 0: the first missed period
+  uint16_t overrun_drain_steps;  // steps per period forgiven, >= 1
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -112,6 +121,7 @@ struct Parameters {
   LoopParams loop;
   LimitParams limits;
   DistributionParams distribution;
+  TimingParams timing;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -136,6 +146,7 @@ enum class ParamError : uint8_t {
   kLoop,          // a negative or non-finite gain
   kLimits,        // not 0 <= min < max, or non-positive windows
   kDistribution,  // not T_min <= lower level < the command maximum
+  kTiming,        // an overrun drain interval of 0
 };
 
 const char* ToString(ParamError e);

@@ -19,6 +19,19 @@
 // - joint limit: a measured angle beyond 0x2020/0x2021 by more than
 //   kJointLimitMarginRad while the drives are on past the take-up (the elbow
 //   rests on its lower limit, alpha = 0, so the margin absorbs sensor noise).
+// - loop overrun: the control step is a 1 kHz loop whose outputs (motor
+//   torques) stay as last written while it does not run, so a step that
+//   misses its deadline leaves the cables uncommanded. One late step is
+//   common and harmless (a flash write, an interrupt burst); lateness that
+//   is long or keeps coming is not. So the missed control periods go into a
+//   leaky bucket (0x2080): each missed period adds one, each
+//   `overrun_drain_steps` steps take one off, and more than `overrun_limit`
+//   in it while the drives are on is the fault. With the defaults (10, 100):
+//   a single step more than 10 periods late, or more than 1 % of the periods
+//   missed for long enough to use up the 10 of slack. The fault is an event:
+//   the bucket empties when it trips, so a fault reset clears it at once.
+//   With the drives off nothing is driven, and the bucket stays empty (a
+//   parameter save stalls the loop harmlessly there).
 #ifndef CDRA_APP_SAFETY_MONITOR_H_
 #define CDRA_APP_SAFETY_MONITOR_H_
 
@@ -54,6 +67,9 @@ struct SafetyInputs {
   bool pose_known = false;                              // the FK below ran
   float fk_residual = 0.0f;                          // mm; +inf if no pose fits
   const core::JointVector<float>* joints = nullptr;  // measured
+  // Control periods that went by without a control step since the previous
+  // step (the scheduler's overruns, scheduler.h).
+  uint32_t missed_periods = 0;
 };
 
 // What an EMCY carries besides its code (errors.yaml emcy_frame): the cable
@@ -80,6 +96,7 @@ class SafetyMonitor {
   void CheckJoints(const core::JointVector<float>& q, FaultSet* present);
   void CheckTakeUp(const core::CableVector<float>& t, bool taking_up, float dt,
                    FaultSet* present);
+  void CheckOverrun(uint32_t missed, bool drives_on, FaultSet* present);
   void Record(Fault f, uint8_t item, float value);
 
   float low_n_ = 0.0f;
@@ -92,6 +109,10 @@ class SafetyMonitor {
   float high_time_[kMaxCables] = {};  // s above the high threshold
   float driven_s_ = 0.0f;             // s since the drives came on
   float take_up_s_ = 0.0f;            // s of the current take-up
+  uint32_t overrun_limit_ = 0;
+  uint32_t overrun_drain_steps_ = 1;
+  uint32_t overrun_level_ = 0;  // missed periods in the bucket
+  uint32_t overrun_steps_ = 0;  // steps since the bucket last drained
   FaultDetail detail_[kFaultCount];
 };
 
