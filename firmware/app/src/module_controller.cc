@@ -16,7 +16,8 @@ void ModuleController::Configure(const Parameters& p,
   params_ = p;
   geometry_ = ModuleGeometryOf(p);
   units_ = CableUnits(p);
-  rates_ = RateEstimator(kRateCutoffHz);
+  rates_ = RateEstimator(p.filters.rate_cutoff_hz);
+  tension_filter_ = CableLowPass(p.filters.tension_cutoff_hz);
   SetpointGenerator::Limits l = limits;
   l.max_cable_speed_mm_s = p.actuation.max_speed_mm_s;
   setpoint_ = SetpointGenerator(geometry_, l);
@@ -55,6 +56,7 @@ void ModuleController::Sense(const hal::Encoders& encoders,
                                    params_.geometry.home_length_mm[i]);
     m_.tension(i) = units_.SensorTension(i, sensors.Raw(i));
   }
+  m_.tension = tension_filter_.Update(m_.tension, dt);
   rates_.Update(m_.length, dt);
   m_.rate = rates_.rate();
 }

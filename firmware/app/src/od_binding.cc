@@ -5,7 +5,7 @@
 namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
-  return index >= od::kModuleIndex && index <= od::kControlTimingIndex;
+  return index >= od::kModuleIndex && index <= od::kSignalFiltersIndex;
 }
 
 int16_t ToInt16(float value, float unit) {
@@ -56,6 +56,8 @@ Parameters ReadParameters(const od::Storage& v) {
   p.distribution = {d.lower_tension_level};
   const od::ControlTiming& t = v.control_timing;
   p.timing = {t.overrun_limit, t.overrun_drain_interval};
+  const od::SignalFilters& f = v.signal_filters;
+  p.filters = {f.tension_filter_cut_off, f.cable_rate_filter_cut_off};
   return p;
 }
 

@@ -88,6 +88,13 @@ ParamError CheckTiming(const TimingParams& t) {
   return t.overrun_drain_steps >= 1 ? ParamError::kOk : ParamError::kTiming;
 }
 
+ParamError CheckFilters(const FilterParams& f) {
+  const bool ok = NonNegative(f.tension_cutoff_hz) &&
+                  NonNegative(f.rate_cutoff_hz) &&
+                  Finite(f.tension_cutoff_hz) && Finite(f.rate_cutoff_hz);
+  return ok ? ParamError::kOk : ParamError::kFilters;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -110,6 +117,8 @@ const char* ToString(ParamError e) {
       return "tension distribution (0x2070)";
     case ParamError::kTiming:
       return "control timing (0x2080): overrun drain interval";
+    case ParamError::kFilters:
+      return "signal filters (0x2081): a cut-off below 0 or not finite";
   }
   return "unknown";
 }
@@ -128,6 +137,7 @@ ParamError Validate(const Parameters& p) {
                           p.CommandMaxTension());
   }
   if (e == ParamError::kOk) e = CheckTiming(p.timing);
+  if (e == ParamError::kOk) e = CheckFilters(p.filters);
   return e;
 }
 

@@ -553,5 +553,49 @@ TEST(ModuleController, SensingConvertsCountsAndVolts) {
   EXPECT_NEAR(c.measurement().tension(1), 10.0f, 1e-4f);
 }
 
+// 0x2081 sub 1: the calibrated tension signal goes through a first-order
+// low-pass, starting from the first sample; with the default 0 it is the
+// calibrated signal as it is (SensingConvertsCountsAndVolts).
+TEST(ModuleController, TheTensionSignalIsLowPassFiltered) {
+  Parameters p = FactoryParameters(testing::kElbow);
+  p.filters.tension_cutoff_hz = 20.0f;
+  ASSERT_EQ(Validate(p), ParamError::kOk);
+  testing::FakeEncoders enc;
+  testing::FakeTensionSensors sensors;
+  ModuleController c;
+  c.Configure(p, {}, enc);
+  sensors.volts[0] = 2.0f;  // 50 N at the EDS gain of 25 N/V
+  c.Sense(enc, sensors, kDt);
+  EXPECT_NEAR(c.measurement().tension(0), 50.0f, 1e-4f);
+  sensors.volts[0] = 4.0f;  // a step to 100 N
+  c.Sense(enc, sensors, kDt);
+  const double a = 1.0 - std::exp(-2.0 * M_PI * 20.0 * 1e-3);
+  EXPECT_NEAR(c.measurement().tension(0), 50.0 + 50.0 * a, 1e-3);
+  for (int k = 0; k < 99; ++k) c.Sense(enc, sensors, kDt);
+  EXPECT_NEAR(c.measurement().tension(0), 100.0 - 50.0 * std::exp(-4.0 * M_PI),
+              1e-2);
+}
+
+// The tension loop closes on the filtered signal. The filter's lag costs
+// phase: on this stiff plant the default Kp of 1 goes unstable below a
+// cut-off of about 300 Hz, while a Kp of 0.2 tracks through 20-200 Hz
+// (docs/control.md, Tunables).
+TEST(ModuleController, TheTensionLoopTracksThroughTheFilter) {
+  Parameters p = FactoryParameters(testing::kElbow);
+  p.filters.tension_cutoff_hz = 50.0f;
+  p.loop.tension_kp = 0.2f;
+  CablePlant::Config locked;
+  locked.locked_platform = true;
+  Rig rig(p);
+  rig.plant = CablePlant(p, locked);
+  rig.controller.Engage(Mode::kCableTensions);
+  const core::CableVector<float> t =
+      core::CableVector<float>::Constant(p.cables(), 40.0f);
+  rig.controller.SetTensionTarget(t);
+  rig.Run(2.0);
+  const core::CableVector<double> measured = rig.plant.Tensions();
+  for (int i = 0; i < p.cables(); ++i) EXPECT_NEAR(measured(i), 40.0, 0.5);
+}
+
 }  // namespace
 }  // namespace cdra::app

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/generated/prototype_arm.h"
@@ -112,6 +113,14 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
       {"overrun never drains",
        [](Parameters* p) { p->timing.overrun_drain_steps = 0; },
        ParamError::kTiming},
+      {"negative tension cut-off",
+       [](Parameters* p) { p->filters.tension_cutoff_hz = -1.0f; },
+       ParamError::kFilters},
+      {"infinite rate cut-off",
+       [](Parameters* p) {
+         p->filters.rate_cutoff_hz = std::numeric_limits<float>::infinity();
+       },
+       ParamError::kFilters},
   };
   for (const Case& c : cases) {
     Parameters p = good;

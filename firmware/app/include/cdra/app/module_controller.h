@@ -19,6 +19,7 @@
 
 #include "cdra/app/cable_loop.h"
 #include "cdra/app/cable_units.h"
+#include "cdra/app/low_pass.h"
 #include "cdra/app/parameters.h"
 #include "cdra/app/rate_estimator.h"
 #include "cdra/app/setpoint.h"
@@ -39,11 +40,6 @@ enum class Mode : int8_t {
 // "Target reached" (statusword bit 10) windows.
 inline constexpr float kTargetWindowMm = 0.5f;
 inline constexpr float kTargetWindowN = 1.0f;
-
-// Low-pass of the encoder-derived cable rates (rate_estimator.h): well above
-// the loops' bandwidth (the cable mode sits near 10-20 Hz), well below the
-// 1 kHz sampling.
-inline constexpr float kRateCutoffHz = 100.0f;
 
 // What the module measures, updated by Sense and EstimatePose.
 struct ModuleMeasurement {
@@ -76,6 +72,11 @@ class ModuleController {
   void SetHome(const hal::Encoders& encoders);
 
   // Reads encoders and tension sensors; dt is the time since the last call.
+  // The tensions are the calibrated sensor signal (0x2040, 0x2041) through
+  // the low-pass of 0x2081 sub 1, the one tension signal of the module: the
+  // tension loop, the take-up, the fault checks and the telemetry all see
+  // it (a cut-off of tens of Hz delays it by a few ms, well within the
+  // tension faults' 50 ms persistence).
   void Sense(const hal::Encoders& encoders, const hal::TensionSensors& sensors,
              float dt);
   // The pose from the lengths by the core's FK (module_fk.h).
@@ -136,6 +137,7 @@ class ModuleController {
   core::ModuleGeometry<float> geometry_;
   CableUnits units_;
   RateEstimator rates_;
+  CableLowPass tension_filter_;
   SetpointGenerator setpoint_;
   CableLoop loop_;
   bool configured_ = false;

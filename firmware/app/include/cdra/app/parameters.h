@@ -113,6 +113,13 @@ struct TimingParams {
   uint16_t overrun_drain_steps;  // steps per period forgiven, >= 1
 };
 
+// 0x2081: the cut-offs of the first-order low-pass filters (low_pass.h) on
+// the measured signals; 0 passes a signal through.
+struct FilterParams {
+  float tension_cutoff_hz;  // the tension sensors, after 0x2040, 0x2041
+  float rate_cutoff_hz;     // the encoder-derived cable rates
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -122,6 +129,7 @@ struct Parameters {
   LimitParams limits;
   DistributionParams distribution;
   TimingParams timing;
+  FilterParams filters;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -147,6 +155,7 @@ enum class ParamError : uint8_t {
   kLimits,        // not 0 <= min < max, or non-positive windows
   kDistribution,  // not T_min <= lower level < the command maximum
   kTiming,        // an overrun drain interval of 0
+  kFilters,       // a negative or non-finite cut-off
 };
 
 const char* ToString(ParamError e);

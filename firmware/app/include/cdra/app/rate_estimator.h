@@ -1,9 +1,11 @@
 // Cable spooling rates from encoder lengths: the finite difference of
 // successive samples through a first-order low-pass, since one count
-// (0.004 mm) per 1 ms step is already 4 mm/s of quantisation.
+// (0.004 mm) per 1 ms step is already 4 mm/s of quantisation. Its cut-off
+// is 0x2081 sub 2 (module_controller.h).
 #ifndef CDRA_APP_RATE_ESTIMATOR_H_
 #define CDRA_APP_RATE_ESTIMATOR_H_
 
+#include "cdra/app/low_pass.h"
 #include "cdra/core/types.h"
 
 namespace cdra::app {
@@ -11,7 +13,7 @@ namespace cdra::app {
 class RateEstimator {
  public:
   RateEstimator() = default;
-  explicit RateEstimator(float cutoff_hz) : cutoff_hz_(cutoff_hz) {}
+  explicit RateEstimator(float cutoff_hz) : filter_(cutoff_hz) {}
 
   // Starts from `length` at rest.
   void Reset(const core::CableVector<float>& length);
@@ -19,12 +21,11 @@ class RateEstimator {
   // One sample, dt seconds after the previous one (dt > 0).
   void Update(const core::CableVector<float>& length, float dt);
 
-  const core::CableVector<float>& rate() const { return rate_; }
+  const core::CableVector<float>& rate() const { return filter_.output(); }
 
  private:
-  float cutoff_hz_ = 100.0f;
+  CableLowPass filter_;
   core::CableVector<float> last_;
-  core::CableVector<float> rate_;
 };
 
 }  // namespace cdra::app
