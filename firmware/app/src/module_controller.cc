@@ -37,7 +37,7 @@ void ModuleController::Configure(const Parameters& p,
   out_.tension = core::CableVector<float>::Zero(m);
   mode_ = Mode::kJointAngles;
   hold_ = false;
-  take_up_.Stop();
+  take_up_ = TakeUp(p.take_up);
   feasible_ = false;
   for (core::TensionBound& b : active_set_) b = core::TensionBound::kFree;
   configured_ = true;

@@ -5,7 +5,7 @@
 namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
-  return index >= od::kModuleIndex && index <= od::kSignalFiltersIndex;
+  return index >= od::kModuleIndex && index <= od::kTakeUpIndex;
 }
 
 int16_t ToInt16(float value, float unit) {
@@ -58,6 +58,13 @@ Parameters ReadParameters(const od::Storage& v) {
   p.timing = {t.overrun_limit, t.overrun_drain_interval};
   const od::SignalFilters& f = v.signal_filters;
   p.filters = {f.tension_filter_cut_off, f.cable_rate_filter_cut_off};
+  const od::FaultThresholds& ft = v.fault_thresholds;
+  p.faults = {ft.low_tension_fraction, ft.high_tension_margin,
+              ft.tension_fault_persistence, ft.joint_limit_margin,
+              ft.fk_residual_settle_time};
+  const od::TakeUp& tu = v.take_up;
+  p.take_up = {tu.taut_tension_fraction, tu.rest_speed, tu.hold_time,
+               tu.timeout};
   return p;
 }
 

@@ -95,6 +95,26 @@ ParamError CheckFilters(const FilterParams& f) {
   return ok ? ParamError::kOk : ParamError::kFilters;
 }
 
+ParamError CheckFaultThresholds(const FaultThresholdParams& f) {
+  const bool ok =
+      NonNegative(f.low_tension_fraction) && f.low_tension_fraction < 1.0f &&
+      NonNegative(f.high_tension_margin) && Finite(f.high_tension_margin) &&
+      NonNegative(f.tension_persist_s) && Finite(f.tension_persist_s) &&
+      NonNegative(f.joint_margin_rad) && Finite(f.joint_margin_rad) &&
+      NonNegative(f.residual_settle_s) && Finite(f.residual_settle_s);
+  return ok ? ParamError::kOk : ParamError::kFaultThresholds;
+}
+
+// The taut level stays above the low-tension fault's, so that a take-up
+// done is no low tension (take_up.h).
+ParamError CheckTakeUp(const TakeUpParams& t, float low_tension_fraction) {
+  const bool ok = t.taut_fraction > low_tension_fraction &&
+                  t.taut_fraction <= 1.0f && Positive(t.rest_mm_s) &&
+                  NonNegative(t.hold_s) && t.hold_s < t.timeout_s &&
+                  Finite(t.timeout_s);
+  return ok ? ParamError::kOk : ParamError::kTakeUp;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -119,6 +139,12 @@ const char* ToString(ParamError e) {
       return "control timing (0x2080): overrun drain interval";
     case ParamError::kFilters:
       return "signal filters (0x2081): a cut-off below 0 or not finite";
+    case ParamError::kFaultThresholds:
+      return "fault thresholds (0x2082): below 0, not finite, or a low "
+             "tension fraction of 1 or more";
+    case ParamError::kTakeUp:
+      return "take-up (0x2083): taut fraction not above 0x2082 sub 1 and "
+             "at most 1, rest speed, or not hold time < timeout";
   }
   return "unknown";
 }
@@ -138,6 +164,10 @@ ParamError Validate(const Parameters& p) {
   }
   if (e == ParamError::kOk) e = CheckTiming(p.timing);
   if (e == ParamError::kOk) e = CheckFilters(p.filters);
+  if (e == ParamError::kOk) e = CheckFaultThresholds(p.faults);
+  if (e == ParamError::kOk) {
+    e = CheckTakeUp(p.take_up, p.faults.low_tension_fraction);
+  }
   return e;
 }
 

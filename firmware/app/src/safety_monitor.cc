@@ -6,15 +6,18 @@
 namespace cdra::app {
 
 SafetyMonitor::SafetyMonitor(const Parameters& p)
-    : low_n_(kTensionLowFraction * p.limits.min_tension_n),
-      high_n_((1.0f + kTensionHighMargin) * p.limits.max_tension_n),
+    : low_n_(p.faults.low_tension_fraction * p.limits.min_tension_n),
+      high_n_((1.0f + p.faults.high_tension_margin) * p.limits.max_tension_n),
       following_mm_(p.limits.following_error_mm),
       residual_mm_(p.limits.fk_residual_mm),
+      persist_s_(p.faults.tension_persist_s),
+      residual_settle_s_(p.faults.residual_settle_s),
+      take_up_timeout_s_(p.take_up.timeout_s),
       overrun_limit_(p.timing.overrun_limit),
       overrun_drain_steps_(p.timing.overrun_drain_steps) {
   for (int k = 0; k < 3; ++k) {
-    lower_[k] = p.geometry.lower_rad[k] - kJointLimitMarginRad;
-    upper_[k] = p.geometry.upper_rad[k] + kJointLimitMarginRad;
+    lower_[k] = p.geometry.lower_rad[k] - p.faults.joint_margin_rad;
+    upper_[k] = p.geometry.upper_rad[k] + p.faults.joint_margin_rad;
   }
 }
 
@@ -41,7 +44,7 @@ void SafetyMonitor::CheckTension(const core::CableVector<float>& t,
     high_time_[i] = high ? high_time_[i] + dt : 0.0f;
     const auto item = static_cast<uint8_t>(i + 1);
     // Within half a step: the sum of float steps rounds.
-    const float due = kTensionPersistS - 0.5f * dt;
+    const float due = persist_s_ - 0.5f * dt;
     if (low && low_time_[i] >= due) {
       *present |= kFaultTensionLow;
       Record(kFaultTensionLow, item, t(i));
@@ -67,7 +70,7 @@ void SafetyMonitor::CheckJoints(const core::JointVector<float>& q,
 void SafetyMonitor::CheckTakeUp(const core::CableVector<float>& t,
                                 bool taking_up, float dt, FaultSet* present) {
   take_up_s_ = taking_up ? take_up_s_ + dt : 0.0f;
-  if (take_up_s_ < kTakeUpTimeoutS - 0.5f * dt || t.size() == 0) return;
+  if (take_up_s_ < take_up_timeout_s_ - 0.5f * dt || t.size() == 0) return;
   int slackest = 0;
   for (int i = 1; i < t.size(); ++i) {
     // A NaN reading is the one to name.
@@ -128,7 +131,7 @@ FaultSet SafetyMonitor::Check(const SafetyInputs& in, float dt) {
     // Only a taut module's residual says its sensors disagree: with the drives
     // off, or still taking up, the cables may be slack and fit no rigid pose
     // (a latched fault could then never be reset).
-    if (driven_s_ >= kResidualSettleS && !(in.fk_residual <= residual_mm_)) {
+    if (driven_s_ >= residual_settle_s_ && !(in.fk_residual <= residual_mm_)) {
       present |= kFaultFkResidual;
       Record(kFaultFkResidual, 0, in.fk_residual);
     }

@@ -54,6 +54,36 @@ TEST(OdBinding, ParametersReadBackWhatWasWritten) {
   EXPECT_EQ(Validate(p), ParamError::kOk);
 }
 
+// 0x2080-0x2083, each sub to its own field (distinct values, so a swap
+// shows), the defaults being the constants they replaced.
+TEST(OdBinding, TheTunablesReadBackWhatWasWritten) {
+  od::Storage v = od::kDefaults;
+  const Parameters d = ReadParameters(v);
+  EXPECT_EQ(d.timing.overrun_limit, 10u);
+  EXPECT_EQ(d.filters.tension_cutoff_hz, 0.0f);
+  EXPECT_EQ(d.filters.rate_cutoff_hz, 100.0f);
+  EXPECT_EQ(d.faults.low_tension_fraction, 0.5f);
+  EXPECT_EQ(d.take_up.timeout_s, 2.0f);
+  v.control_timing = {2, 7, 9};
+  v.signal_filters = {3, 11.0f, 12.0f};
+  v.fault_thresholds = {5, 0.25f, 0.2f, 0.03f, 0.04f, 0.6f};
+  v.take_up = {4, 0.7f, 8.0f, 0.02f, 3.0f};
+  const Parameters p = ReadParameters(v);
+  EXPECT_EQ(p.timing.overrun_limit, 7u);
+  EXPECT_EQ(p.timing.overrun_drain_steps, 9u);
+  EXPECT_EQ(p.filters.tension_cutoff_hz, 11.0f);
+  EXPECT_EQ(p.filters.rate_cutoff_hz, 12.0f);
+  EXPECT_EQ(p.faults.low_tension_fraction, 0.25f);
+  EXPECT_EQ(p.faults.high_tension_margin, 0.2f);
+  EXPECT_EQ(p.faults.tension_persist_s, 0.03f);
+  EXPECT_EQ(p.faults.joint_margin_rad, 0.04f);
+  EXPECT_EQ(p.faults.residual_settle_s, 0.6f);
+  EXPECT_EQ(p.take_up.taut_fraction, 0.7f);
+  EXPECT_EQ(p.take_up.rest_mm_s, 8.0f);
+  EXPECT_EQ(p.take_up.hold_s, 0.02f);
+  EXPECT_EQ(p.take_up.timeout_s, 3.0f);
+}
+
 TEST(OdBinding, SetpointsComeOutInSiUnits) {
   od::Storage v = od::kDefaults;
   v.joint_angle_setpoint[0] = 5236;
@@ -74,6 +104,8 @@ TEST(OdBinding, OnlyTheConfigurationObjectsAreConfiguration) {
   EXPECT_TRUE(IsConfigurationIndex(0x2000));
   EXPECT_TRUE(IsConfigurationIndex(0x2016));
   EXPECT_TRUE(IsConfigurationIndex(0x2060));
+  EXPECT_TRUE(IsConfigurationIndex(0x2080));  // the tunables
+  EXPECT_TRUE(IsConfigurationIndex(0x2083));
   EXPECT_FALSE(IsConfigurationIndex(0x2100));  // setpoints
   EXPECT_FALSE(IsConfigurationIndex(0x2200));  // telemetry
   EXPECT_FALSE(IsConfigurationIndex(0x6040));

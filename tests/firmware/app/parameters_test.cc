@@ -121,6 +121,20 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
          p->filters.rate_cutoff_hz = std::numeric_limits<float>::infinity();
        },
        ParamError::kFilters},
+      {"low-tension fraction 1",
+       [](Parameters* p) { p->faults.low_tension_fraction = 1.0f; },
+       ParamError::kFaultThresholds},
+      {"negative joint margin",
+       [](Parameters* p) { p->faults.joint_margin_rad = -0.01f; },
+       ParamError::kFaultThresholds},
+      {"taut below the low-tension fault",
+       [](Parameters* p) {
+         p->take_up.taut_fraction = p->faults.low_tension_fraction;
+       },
+       ParamError::kTakeUp},
+      {"hold longer than the timeout",
+       [](Parameters* p) { p->take_up.hold_s = p->take_up.timeout_s; },
+       ParamError::kTakeUp},
   };
   for (const Case& c : cases) {
     Parameters p = good;

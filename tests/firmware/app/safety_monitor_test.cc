@@ -61,13 +61,15 @@ TEST(SafetyMonitor, ATensionHeldAboveTheMaximumFaults) {
   const Parameters p = FactoryParameters(testing::kShoulder);
   SafetyMonitor s(p);
   Inputs x(6);
-  const float high = (1.0f + kTensionHighMargin) * p.limits.max_tension_n;
+  const float high =
+      (1.0f + p.faults.high_tension_margin) * p.limits.max_tension_n;
   x.tension(2) = high + 1.0f;
   EXPECT_EQ(s.Check(x.in, kDt), 0);
   x.tension(2) = 30.0f;  // back: the persistence restarts
   EXPECT_EQ(s.Check(x.in, kDt), 0);
   x.tension(2) = high + 1.0f;
-  const int needed = static_cast<int>(std::ceil(kTensionPersistS / kDt));
+  const int needed =
+      static_cast<int>(std::ceil(p.faults.tension_persist_s / kDt));
   for (int k = 1; k < needed; ++k) EXPECT_EQ(s.Check(x.in, kDt), 0) << k;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultTensionHigh);
   EXPECT_EQ(s.Detail(kFaultTensionHigh).item, 3);
@@ -145,7 +147,8 @@ TEST(SafetyMonitor, TheFkResidualIsASensorConsistencyCheck) {
   x.in.drives_on = x.in.operation_enabled = true;
   EXPECT_EQ(s.Check(x.in, kDt),
             0);  // just enabled: the slack is being taken up
-  for (float t = 0.0f; t < kResidualSettleS; t += kDt) s.Check(x.in, kDt);
+  for (float t = 0.0f; t < p.faults.residual_settle_s; t += kDt)
+    s.Check(x.in, kDt);
   EXPECT_EQ(s.Check(x.in, kDt), kFaultFkResidual);
   EXPECT_FLOAT_EQ(s.Detail(kFaultFkResidual).value,
                   p.limits.fk_residual_mm + 0.5f);
@@ -167,7 +170,7 @@ TEST(SafetyMonitor, TheTakeUpSuspendsTheTautChecksUntilItsTimeout) {
   x.following(0) = 10.0f * p.limits.following_error_mm;
   x.in.fk_residual = 10.0f * p.limits.fk_residual_mm;
   x.joints(1) = p.geometry.upper_rad[1] + 1.0f;
-  const int steps = static_cast<int>(std::lround(kTakeUpTimeoutS / kDt));
+  const int steps = static_cast<int>(std::lround(p.take_up.timeout_s / kDt));
   for (int k = 1; k < steps; ++k) ASSERT_EQ(s.Check(x.in, kDt), 0) << k;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultTensionLow);
   EXPECT_EQ(s.Detail(kFaultTensionLow).item, 1);
@@ -183,15 +186,15 @@ TEST(SafetyMonitor, JointLimitsWithAMarginWhileDriven) {
   const Parameters p = FactoryParameters(testing::kElbow);  // alpha in [0, 140]
   SafetyMonitor s(p);
   Inputs x(2);
-  x.joints(0) = -0.5f * kJointLimitMarginRad;  // resting on the hard stop
+  x.joints(0) = -0.5f * p.faults.joint_margin_rad;  // resting on the hard stop
   EXPECT_EQ(s.Check(x.in, kDt), 0);
-  x.joints(0) = -2.0f * kJointLimitMarginRad;
+  x.joints(0) = -2.0f * p.faults.joint_margin_rad;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultJointLimit);
   EXPECT_EQ(s.Detail(kFaultJointLimit).item, 1);
   x.in.drives_on = x.in.operation_enabled = false;
   EXPECT_EQ(s.Check(x.in, kDt), 0);
   x.in.drives_on = true;
-  x.joints(0) = p.geometry.upper_rad[0] + 2.0f * kJointLimitMarginRad;
+  x.joints(0) = p.geometry.upper_rad[0] + 2.0f * p.faults.joint_margin_rad;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultJointLimit);
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "test_parameters.h"
+
 namespace cdra::app {
 namespace {
 
@@ -12,6 +14,11 @@ using core::CableVector;
 
 constexpr float kDt = 1e-3f;
 constexpr float kMin = 5.0f;  // T_min, 0x2060 sub 1
+
+// The EDS defaults of 0x2083.
+TakeUpParams Defaults() {
+  return testing::FactoryParameters(testing::kElbow).take_up;
+}
 
 int StepsToFinish(TakeUp* t, const CableVector<float>& tension,
                   const CableVector<float>& rate, int limit) {
@@ -22,12 +29,12 @@ int StepsToFinish(TakeUp* t, const CableVector<float>& tension,
 }
 
 TEST(TakeUp, EndsOnceEveryCableIsTautAndAtRestForTheHoldTime) {
-  TakeUp t;
+  TakeUp t(Defaults());
   EXPECT_FALSE(t.Step(CableVector<float>::Constant(3, 20.0f),
                       CableVector<float>::Zero(3), kMin, kDt))
       << "not started";
   t.Start();
-  const int hold = static_cast<int>(std::lround(kTakeUpHoldS / kDt));
+  const int hold = static_cast<int>(std::lround(Defaults().hold_s / kDt));
   EXPECT_EQ(StepsToFinish(&t, CableVector<float>::Constant(3, 20.0f),
                           CableVector<float>::Zero(3), 1000),
             hold);
@@ -35,7 +42,7 @@ TEST(TakeUp, EndsOnceEveryCableIsTautAndAtRestForTheHoldTime) {
 }
 
 TEST(TakeUp, ASlackMovingOrUnreadableCableKeepsItGoing) {
-  const float taut = kTakeUpFraction * kMin;
+  const float taut = Defaults().taut_fraction * kMin;
   CableVector<float> tension = CableVector<float>::Constant(3, 20.0f);
   CableVector<float> rate = CableVector<float>::Zero(3);
   struct Bad {
@@ -43,10 +50,10 @@ TEST(TakeUp, ASlackMovingOrUnreadableCableKeepsItGoing) {
     float rate;
   };
   for (const Bad& b :
-       {Bad{0.99f * taut, 0.0f}, Bad{20.0f, 1.1f * kTakeUpRestMmS},
-        Bad{20.0f, -1.1f * kTakeUpRestMmS},
+       {Bad{0.99f * taut, 0.0f}, Bad{20.0f, 1.1f * Defaults().rest_mm_s},
+        Bad{20.0f, -1.1f * Defaults().rest_mm_s},
         Bad{std::numeric_limits<float>::quiet_NaN(), 0.0f}}) {
-    TakeUp t;
+    TakeUp t(Defaults());
     t.Start();
     tension(1) = b.tension;
     rate(1) = b.rate;
@@ -57,11 +64,11 @@ TEST(TakeUp, ASlackMovingOrUnreadableCableKeepsItGoing) {
 }
 
 TEST(TakeUp, ADipRestartsTheHold) {
-  TakeUp t;
+  TakeUp t(Defaults());
   t.Start();
   const CableVector<float> rest = CableVector<float>::Zero(2);
   const CableVector<float> taut = CableVector<float>::Constant(2, 20.0f);
-  const int hold = static_cast<int>(std::lround(kTakeUpHoldS / kDt));
+  const int hold = static_cast<int>(std::lround(Defaults().hold_s / kDt));
   for (int k = 0; k < hold - 1; ++k)
     ASSERT_FALSE(t.Step(taut, rest, kMin, kDt));
   EXPECT_FALSE(t.Step(CableVector<float>::Zero(2), rest, kMin, kDt));

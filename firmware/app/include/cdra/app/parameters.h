@@ -120,6 +120,25 @@ struct FilterParams {
   float rate_cutoff_hz;     // the encoder-derived cable rates
 };
 
+// 0x2082: the thresholds of the tension, joint-limit and FK-residual faults
+// (safety_monitor.h).
+struct FaultThresholdParams {
+  float low_tension_fraction;  // of T_min (0x2060 sub 1)
+  float high_tension_margin;   // over T_max (0x2060 sub 2), a fraction
+  float tension_persist_s;     // a tension out of bounds this long faults
+  float joint_margin_rad;      // beyond the joint limits (0x2020, 0x2021)
+  float residual_settle_s;     // driven and taut this long before the FK
+                               // residual is judged
+};
+
+// 0x2083: the take-up of slack cables (take_up.h).
+struct TakeUpParams {
+  float taut_fraction;  // of T_min: a cable at or above it is taut
+  float rest_mm_s;      // and winding slower than this
+  float hold_s;         // every cable taut this long ends the take-up
+  float timeout_s;      // not done in this long: tension_low
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -130,6 +149,8 @@ struct Parameters {
   DistributionParams distribution;
   TimingParams timing;
   FilterParams filters;
+  FaultThresholdParams faults;
+  TakeUpParams take_up;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -146,16 +167,20 @@ struct Parameters {
 // found inconsistent.
 enum class ParamError : uint8_t {
   kOk,
-  kModule,        // unconfigured joint, or not n + 1 <= cables <= 6
-  kGeometry,      // non-finite point, a cable of zero length, empty joint
-                  // range, non-positive home length
-  kActuation,     // non-positive counts, ratio, radius, speed or rating
-  kSensors,       // non-finite or zero gain, non-finite offset
-  kLoop,          // a negative or non-finite gain
-  kLimits,        // not 0 <= min < max, or non-positive windows
-  kDistribution,  // not T_min <= lower level < the command maximum
-  kTiming,        // an overrun drain interval of 0
-  kFilters,       // a negative or non-finite cut-off
+  kModule,           // unconfigured joint, or not n + 1 <= cables <= 6
+  kGeometry,         // non-finite point, a cable of zero length, empty joint
+                     // range, non-positive home length
+  kActuation,        // non-positive counts, ratio, radius, speed or rating
+  kSensors,          // non-finite or zero gain, non-finite offset
+  kLoop,             // a negative or non-finite gain
+  kLimits,           // not 0 <= min < max, or non-positive windows
+  kDistribution,     // not T_min <= lower level < the command maximum
+  kTiming,           // an overrun drain interval of 0
+  kFilters,          // a negative or non-finite cut-off
+  kFaultThresholds,  // a negative or non-finite threshold, or a low-tension
+                     // fraction of 1 or more
+  kTakeUp,  // not low-tension fraction < taut fraction <= 1, a rest speed
+            // <= 0, or not 0 <= hold time < timeout
 };
 
 const char* ToString(ParamError e);

@@ -3,21 +3,22 @@
 // machine latches them (drive_state_machine.h); this class only says which
 // are present now, and for the EMCY which cable or joint and what value.
 //
-// Thresholds:
+// Thresholds (0x2082, FaultThresholdParams; the take-up's timeout 0x2083):
 // - tension: the loops command [T_min, T_max] (0x2060 sub 1, 2), so a
 //   measurement sitting on a bound is normal. A fault is a cable held below
-//   kTensionLowFraction * T_min while operation is enabled past the take-up
-//   (slack or broken cable, dead sensor), a take-up not done within
-//   kTakeUpTimeoutS (the item: the slackest cable), or a
-//   cable above (1 + kTensionHighMargin) * T_max at any time (overload,
-//   collision), held kTensionPersistS: one noisy sample is no fault.
+//   low_tension_fraction * T_min while operation is enabled past the take-up
+//   (slack or broken cable, dead sensor), a take-up not done within its
+//   timeout (the item: the slackest cable), or a
+//   cable above (1 + high_tension_margin) * T_max at any time (overload,
+//   collision), held tension_persist_s: one noisy sample is no fault.
 // - following error: |l - l_ref| above 0x2060 sub 3 on any position-
 //   controlled cable while the drives are on.
 // - FK residual (fk_result.h): the redundant cables disagree with every
-//   rigid pose by more than 0x2060 sub 4, or no pose fits at all; checked
-//   whenever the module is configured.
+//   rigid pose by more than 0x2060 sub 4, or no pose fits at all; judged
+//   once the drives have been on past any take-up for residual_settle_s
+//   (in mode -3 the tension loop itself takes the slack up).
 // - joint limit: a measured angle beyond 0x2020/0x2021 by more than
-//   kJointLimitMarginRad while the drives are on past the take-up (the elbow
+//   joint_margin_rad while the drives are on past the take-up (the elbow
 //   rests on its lower limit, alpha = 0, so the margin absorbs sensor noise).
 // - loop overrun: the control step is a 1 kHz loop whose outputs (motor
 //   torques) stay as last written while it does not run, so a step that
@@ -43,15 +44,6 @@
 #include "cdra/core/types.h"
 
 namespace cdra::app {
-
-inline constexpr float kTensionLowFraction = 0.5f;
-inline constexpr float kTensionHighMargin = 0.1f;
-inline constexpr float kTensionPersistS = 0.05f;
-inline constexpr float kJointLimitMarginRad = 0.05f;
-// The FK residual is judged only once the drives have been on, past any
-// take-up (take_up.h), this long: in mode -3 the tension loop itself takes
-// the slack up.
-inline constexpr float kResidualSettleS = 0.5f;
 
 struct SafetyInputs {
   bool estop = false;
@@ -103,6 +95,9 @@ class SafetyMonitor {
   float high_n_ = 0.0f;
   float following_mm_ = 0.0f;
   float residual_mm_ = 0.0f;
+  float persist_s_ = 0.0f;
+  float residual_settle_s_ = 0.0f;
+  float take_up_timeout_s_ = 0.0f;
   float lower_[3] = {};
   float upper_[3] = {};
   float low_time_[kMaxCables] = {};   // s below the low threshold

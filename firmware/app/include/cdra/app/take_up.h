@@ -13,29 +13,29 @@
 // and once every cable is taut and at rest, it measures its pose again and
 // starts position control from there.
 //
-// Taut: every cable at kTakeUpFraction of T_min (0x2060 sub 1) or more and
-// winding slower than kTakeUpRestMmS, for kTakeUpHoldS. The loops never
-// command less than T_min, so a cable under that is slack or still coming
-// up; the bound stays clear of the low-tension fault's half of T_min.
+// Taut: every cable at taut_fraction of T_min (0x2060 sub 1) or more and
+// winding slower than rest_mm_s, for hold_s (0x2083, TakeUpParams). The
+// loops never command less than T_min, so a cable under that is slack or
+// still coming up; the bound stays clear of the low-tension fault's
+// fraction of T_min (0x2082 sub 1; Validate checks it).
 //
 // Until then the checks that assume taut cables (following error, FK
 // residual, joint limits, low tension) wait; a module that cannot take its
-// slack up within kTakeUpTimeoutS (a broken cable, a dead sensor) faults
+// slack up within timeout_s (a broken cable, a dead sensor) faults
 // with a low tension (safety_monitor.h).
 #ifndef CDRA_APP_TAKE_UP_H_
 #define CDRA_APP_TAKE_UP_H_
 
+#include "cdra/app/parameters.h"
 #include "cdra/core/types.h"
 
 namespace cdra::app {
 
-inline constexpr float kTakeUpFraction = 0.8f;
-inline constexpr float kTakeUpRestMmS = 10.0f;
-inline constexpr float kTakeUpHoldS = 0.05f;
-inline constexpr float kTakeUpTimeoutS = 2.0f;
-
 class TakeUp {
  public:
+  TakeUp() = default;
+  explicit TakeUp(const TakeUpParams& p) : params_(p) {}
+
   void Start() {
     active_ = true;
     taut_s_ = 0.0f;
@@ -44,12 +44,13 @@ class TakeUp {
   bool active() const { return active_; }
 
   // One control step of dt with the measured tensions (N) and cable rates
-  // (mm/s): true once the cables have been taut for kTakeUpHoldS (the
+  // (mm/s): true once the cables have been taut for hold_s (the
   // take-up is then over).
   bool Step(const core::CableVector<float>& tension,
             const core::CableVector<float>& rate, float min_tension, float dt);
 
  private:
+  TakeUpParams params_{};
   bool active_ = false;
   float taut_s_ = 0.0f;
 };
