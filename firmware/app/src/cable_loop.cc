@@ -21,9 +21,20 @@ CableLoop::CableLoop(const Parameters& p)
     : gains_(p.loop),
       max_speed_(p.actuation.max_speed_mm_s),
       min_tension_(p.limits.min_tension_n),
-      max_tension_(p.CommandMaxTension()) {}
+      max_tension_(p.CommandMaxTension()),
+      slew_n_per_s_(p.output.tension_slew_n_per_s) {}
+
+float CableLoop::Slew(int i, float t, float dt) {
+  if (slew_primed_ && slew_n_per_s_ > 0.0f) {
+    const float step = slew_n_per_s_ * dt;
+    t = core::Clamp(t, last_position_[i] - step, last_position_[i] + step);
+  }
+  last_position_[i] = t;
+  return t;
+}
 
 void CableLoop::Reset() {
+  slew_primed_ = false;
   for (int i = 0; i < kMaxCables; ++i) {
     length_integral_[i] = 0.0f;
     tension_integral_[i] = 0.0f;
@@ -54,13 +65,15 @@ CableLoopOutput CableLoop::Position(const core::CableVector<float>& length,
     out.speed_limited = out.speed_limited || governed;
     const float t_ff = core::Clamp(feedforward(i), min_tension_, max_tension_);
     const float t_wanted = t_ff + push + kd * (-ref_rate(i) - wind);
-    const float t = core::Clamp(t_wanted, min_tension_, max_tension_);
+    const float t =
+        Slew(i, core::Clamp(t_wanted, min_tension_, max_tension_), dt);
     out.tension_limited = out.tension_limited || t != t_wanted;
     length_integral_[i] =
         Integrate(length_integral_[i], motion_error(i), dt,
                   t < t_wanted || governed, t > t_wanted || governed);
     out.tension(i) = t;
   }
+  slew_primed_ = true;
   return out;
 }
 

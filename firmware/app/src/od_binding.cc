@@ -5,7 +5,7 @@
 namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
-  return index >= od::kModuleIndex && index <= od::kTakeUpIndex;
+  return index >= od::kModuleIndex && index <= od::kPositionLoopOutputIndex;
 }
 
 int16_t ToInt16(float value, float unit) {
@@ -65,6 +65,7 @@ Parameters ReadParameters(const od::Storage& v) {
   const od::TakeUp& tu = v.take_up;
   p.take_up = {tu.taut_tension_fraction, tu.rest_speed, tu.hold_time,
                tu.timeout};
+  p.output = {v.position_loop_output.tension_slew_limit};
   return p;
 }
 

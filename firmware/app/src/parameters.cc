@@ -115,6 +115,12 @@ ParamError CheckTakeUp(const TakeUpParams& t, float low_tension_fraction) {
   return ok ? ParamError::kOk : ParamError::kTakeUp;
 }
 
+ParamError CheckOutput(const OutputParams& o) {
+  const bool ok =
+      NonNegative(o.tension_slew_n_per_s) && Finite(o.tension_slew_n_per_s);
+  return ok ? ParamError::kOk : ParamError::kOutput;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -145,6 +151,9 @@ const char* ToString(ParamError e) {
     case ParamError::kTakeUp:
       return "take-up (0x2083): taut fraction not above 0x2082 sub 1 and "
              "at most 1, rest speed, or not hold time < timeout";
+    case ParamError::kOutput:
+      return "position loop output (0x2084): a slew limit below 0 or not "
+             "finite";
   }
   return "unknown";
 }
@@ -168,6 +177,7 @@ ParamError Validate(const Parameters& p) {
   if (e == ParamError::kOk) {
     e = CheckTakeUp(p.take_up, p.faults.low_tension_fraction);
   }
+  if (e == ParamError::kOk) e = CheckOutput(p.output);
   return e;
 }
 

@@ -119,6 +119,47 @@ TEST(CableLoop, TheIntegralDoesNotWindUpAgainstAClip) {
   EXPECT_NEAR(out.tension(0), 30.0f, 1e-3f);
 }
 
+// 0x2084: the output moves by at most slew * dt per step from the last
+// one, toward what the PID asks; the first step after a Reset is not
+// limited; a slewed step counts as a clip (no wind-up, tension_limited).
+TEST(CableLoop, TheSlewLimitBoundsTheOutputsRate) {
+  Parameters p = FactoryParameters(testing::kElbow);  // kp 5
+  p.output.tension_slew_n_per_s = 1000.0f;            // 1 N per 1 ms step
+  ASSERT_EQ(Validate(p), ParamError::kOk);
+  CableLoop loop(p);
+  const float dt = 1e-3f;
+  const CableVector<float> still = V({0.0f, 0.0f});
+  const CableVector<float> ff = V({30.0f, 30.0f});
+  const CableVector<float> ref = V({100.0f, 50.0f});
+  CableLoopOutput out =
+      loop.Position(ref, still, ref, still, ff, NoNullSpace(2), dt);
+  EXPECT_NEAR(out.tension(0), 30.0f, 1e-4f);
+  // Cable 0 suddenly 4 mm too long: the PID asks 30 + 20 N at once.
+  const CableVector<float> long0 = V({104.0f, 50.0f});
+  for (int k = 1; k <= 5; ++k) {
+    out = loop.Position(long0, still, ref, still, ff, NoNullSpace(2), dt);
+    EXPECT_NEAR(out.tension(0), 30.0f + static_cast<float>(k), 1e-3f) << k;
+    EXPECT_NEAR(out.tension(1), 30.0f, 1e-4f);
+    EXPECT_TRUE(out.tension_limited);
+  }
+  // The clip held the integrator: back at the reference, the output returns
+  // toward the feed-forward, 1 N per step, and settles on it.
+  for (int k = 0; k < 10; ++k) {
+    out = loop.Position(ref, still, ref, still, ff, NoNullSpace(2), dt);
+  }
+  EXPECT_NEAR(out.tension(0), 30.0f, 1e-3f);
+  EXPECT_FALSE(out.tension_limited);
+  // After a Reset the first step jumps.
+  loop.Reset();
+  out = loop.Position(long0, still, ref, still, ff, NoNullSpace(2), dt);
+  EXPECT_NEAR(out.tension(0), 50.0f, 1e-3f);
+  // 0, the default, is no limit.
+  CableLoop free(FactoryParameters(testing::kElbow));
+  free.Position(ref, still, ref, still, ff, NoNullSpace(2), dt);
+  out = free.Position(long0, still, ref, still, ff, NoNullSpace(2), dt);
+  EXPECT_NEAR(out.tension(0), 50.0f, 1e-2f);
+}
+
 TEST(CableLoop, TheTensionLoopIsAPiWithDamping) {
   const Parameters p = FactoryParameters(testing::kElbow);  // kp_t 1, ki_t 10
   CableLoop loop(p);

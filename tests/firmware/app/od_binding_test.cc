@@ -82,6 +82,9 @@ TEST(OdBinding, TheTunablesReadBackWhatWasWritten) {
   EXPECT_EQ(p.take_up.rest_mm_s, 8.0f);
   EXPECT_EQ(p.take_up.hold_s, 0.02f);
   EXPECT_EQ(p.take_up.timeout_s, 3.0f);
+  v.position_loop_output.tension_slew_limit = 500.0f;
+  EXPECT_EQ(ReadParameters(v).output.tension_slew_n_per_s, 500.0f);
+  EXPECT_EQ(d.output.tension_slew_n_per_s, 0.0f);  // no limit by default
 }
 
 TEST(OdBinding, SetpointsComeOutInSiUnits) {
@@ -105,7 +108,7 @@ TEST(OdBinding, OnlyTheConfigurationObjectsAreConfiguration) {
   EXPECT_TRUE(IsConfigurationIndex(0x2016));
   EXPECT_TRUE(IsConfigurationIndex(0x2060));
   EXPECT_TRUE(IsConfigurationIndex(0x2080));  // the tunables
-  EXPECT_TRUE(IsConfigurationIndex(0x2083));
+  EXPECT_TRUE(IsConfigurationIndex(0x2084));
   EXPECT_FALSE(IsConfigurationIndex(0x2100));  // setpoints
   EXPECT_FALSE(IsConfigurationIndex(0x2200));  // telemetry
   EXPECT_FALSE(IsConfigurationIndex(0x6040));

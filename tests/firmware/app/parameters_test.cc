@@ -135,6 +135,9 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
       {"hold longer than the timeout",
        [](Parameters* p) { p->take_up.hold_s = p->take_up.timeout_s; },
        ParamError::kTakeUp},
+      {"negative slew limit",
+       [](Parameters* p) { p->output.tension_slew_n_per_s = -1.0f; },
+       ParamError::kOutput},
   };
   for (const Case& c : cases) {
     Parameters p = good;

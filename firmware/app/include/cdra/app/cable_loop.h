@@ -35,6 +35,12 @@
 // motion (-kd w, the position loop's kd); overspeed = w - v_max (or
 // w + v_max) when |w| > v_max brakes a cable that runs away on top.
 //
+// Slew limit (0x2084, 0 none): the position loop's output tension changes by
+// at most slew * dt per step and cable, from the previous step's output
+// (none before the first step after a Reset), so a setpoint step or a
+// sensor glitch does not jerk the cables; a slewed output counts as a clip
+// for the anti-windup and for tension_limited.
+//
 // The hybrid position-force law (§5.3.1), which mixes both kinds of cable
 // in one module, is the next step (docs/control.md).
 #ifndef CDRA_APP_CABLE_LOOP_H_
@@ -87,7 +93,12 @@ class CableLoop {
   float max_speed_ = 0.0f;
   float min_tension_ = 0.0f;
   float max_tension_ = 0.0f;
+  float slew_n_per_s_ = 0.0f;
   bool taking_up_ = false;
+  bool slew_primed_ = false;              // last_position_ holds outputs
+  float last_position_[kMaxCables] = {};  // N, the previous Position's
+  // The output toward `t` within the slew limit of cable i's last one.
+  float Slew(int i, float t, float dt);
   float length_integral_[kMaxCables] = {};   // mm s
   float tension_integral_[kMaxCables] = {};  // N s
 };

@@ -22,7 +22,7 @@ inline constexpr float kLengthUnitMm = 0.01f;
 inline constexpr float kTensionUnitN = 0.01f;
 inline constexpr float kAngleUnitRad = 1e-4f;
 
-// The configuration objects 0x2000-0x2083: read by ReadParameters, refused
+// The configuration objects 0x2000-0x2084: read by ReadParameters, refused
 // (SDO 0x08000022) while the drives are on.
 bool IsConfigurationIndex(uint16_t index);
 

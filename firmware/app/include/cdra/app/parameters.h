@@ -139,6 +139,12 @@ struct TakeUpParams {
   float timeout_s;      // not done in this long: tension_low
 };
 
+// 0x2084: how fast the position loop's output tension may change, N/s per
+// cable (cable_loop.h); 0: no limit.
+struct OutputParams {
+  float tension_slew_n_per_s;
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -151,6 +157,7 @@ struct Parameters {
   FilterParams filters;
   FaultThresholdParams faults;
   TakeUpParams take_up;
+  OutputParams output;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -181,6 +188,7 @@ enum class ParamError : uint8_t {
                      // fraction of 1 or more
   kTakeUp,  // not low-tension fraction < taut fraction <= 1, a rest speed
             // <= 0, or not 0 <= hold time < timeout
+  kOutput,  // a negative or non-finite slew limit
 };
 
 const char* ToString(ParamError e);
