@@ -70,6 +70,10 @@ on a virtual CAN bus. See boards/sim/README.md.
   --homing-clamps        the homing clamps on (shoulder, wrist: the tilt
                          held at theta = 0, the twist free) and the elbow's
                          hard stop at alpha = 0
+  --stall-at S           a test of the loop-overrun fault: at S seconds of
+                         virtual time the firmware stops running (its control
+                         step stalls) for --stall-ms while the plant goes on
+  --stall-ms MS          the stall's length in ms of virtual time (default 50)
   --quiet                no start and stop messages on stderr
   --help                 this text
 
@@ -123,7 +127,7 @@ bool ParseOptions(int argc, const char* const* argv,
         "--node-id",    "--module",        "--interface", "--channel",
         "--port",       "--truth",         "--clock",     "--clock-scale",
         "--storage",    "--tension-noise", "--seed",      "--duration",
-        "--state-file", "--start-pose"};
+        "--state-file", "--start-pose",    "--stall-at",  "--stall-ms"};
     bool known = false;
     for (const char* name : kWithValue) known = known || arg == name;
     if (!known) {
@@ -236,6 +240,20 @@ bool ParseOptions(int argc, const char* const* argv,
             value + "'";
         return false;
       }
+    } else if (arg == "--stall-at") {
+      if (!ParseDouble(value, &x) || x < 0.0) {
+        *error =
+            "--stall-at must be a number of seconds >= 0, not '" + value + "'";
+        return false;
+      }
+      o->stall_at_s = x;
+    } else if (arg == "--stall-ms") {
+      if (!ParseDouble(value, &x) || x <= 0.0) {
+        *error =
+            "--stall-ms must be a positive number of ms, not '" + value + "'";
+        return false;
+      }
+      o->stall_ms = x;
     }
   }
   if (o->node_id == 0) {

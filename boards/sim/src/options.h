@@ -5,6 +5,7 @@
 //            [--clock-scale X] [--realtime] [--fast] [--storage FILE]
 //            [--tension-noise N] [--seed S] [--duration S]
 //            [--state-file FILE] [--start-pose ANGLES] [--homing-clamps]
+//            [--stall-at S] [--stall-ms MS]
 //            [--quiet] [--help]
 #ifndef CDRA_BOARDS_SIM_OPTIONS_H_
 #define CDRA_BOARDS_SIM_OPTIONS_H_
@@ -33,6 +34,8 @@ struct Options {
   std::string state_file;          // true plant state, rewritten every 0.1 s
   std::vector<double> start_pose;  // rad, the plant at power-on; empty: home
   bool homing_clamps = false;
+  double stall_at_s = -1.0;  // virtual s of the firmware stall; < 0: none
+  double stall_ms = 50.0;    // how long the firmware stalls then
   bool quiet = false;
   bool help = false;
 };

@@ -5,8 +5,7 @@
 namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
-  return (index >= od::kModuleIndex &&
-          index <= od::kTensionDistributionIndex) ||
+  return (index >= od::kModuleIndex && index <= od::kPositionLoopOutputIndex) ||
          (index >= od::kHomeEncoderCountsIndex &&
           index <= od::kHomingTensionGainIndex &&
           index != od::kHomingResultIndex);
@@ -59,6 +58,18 @@ Parameters ReadParameters(const od::Storage& v) {
   const od::TensionDistribution& d = v.tension_distribution;
   p.distribution = {d.lower_tension_level,
                     static_cast<ControlLaw>(d.control_law)};
+  const od::ControlTiming& t = v.control_timing;
+  p.timing = {t.overrun_limit, t.overrun_drain_interval};
+  const od::SignalFilters& f = v.signal_filters;
+  p.filters = {f.tension_filter_cut_off, f.cable_rate_filter_cut_off};
+  const od::FaultThresholds& ft = v.fault_thresholds;
+  p.faults = {ft.low_tension_fraction, ft.high_tension_margin,
+              ft.tension_fault_persistence, ft.joint_limit_margin,
+              ft.fk_residual_settle_time};
+  const od::TakeUp& tu = v.take_up;
+  p.take_up = {tu.taut_tension_fraction, tu.rest_speed, tu.hold_time,
+               tu.timeout};
+  p.output = {v.position_loop_output.tension_slew_limit};
   return p;
 }
 

@@ -87,6 +87,43 @@ ParamError CheckDistribution(const DistributionParams& d, float min_tension,
   return ok ? ParamError::kOk : ParamError::kDistribution;
 }
 
+ParamError CheckTiming(const TimingParams& t) {
+  return t.overrun_drain_steps >= 1 ? ParamError::kOk : ParamError::kTiming;
+}
+
+ParamError CheckFilters(const FilterParams& f) {
+  const bool ok = NonNegative(f.tension_cutoff_hz) &&
+                  NonNegative(f.rate_cutoff_hz) &&
+                  Finite(f.tension_cutoff_hz) && Finite(f.rate_cutoff_hz);
+  return ok ? ParamError::kOk : ParamError::kFilters;
+}
+
+ParamError CheckFaultThresholds(const FaultThresholdParams& f) {
+  const bool ok =
+      NonNegative(f.low_tension_fraction) && f.low_tension_fraction < 1.0f &&
+      NonNegative(f.high_tension_margin) && Finite(f.high_tension_margin) &&
+      NonNegative(f.tension_persist_s) && Finite(f.tension_persist_s) &&
+      NonNegative(f.joint_margin_rad) && Finite(f.joint_margin_rad) &&
+      NonNegative(f.residual_settle_s) && Finite(f.residual_settle_s);
+  return ok ? ParamError::kOk : ParamError::kFaultThresholds;
+}
+
+// The taut level stays above the low-tension fault's, so that a take-up
+// done is no low tension (take_up.h).
+ParamError CheckTakeUp(const TakeUpParams& t, float low_tension_fraction) {
+  const bool ok = t.taut_fraction > low_tension_fraction &&
+                  t.taut_fraction <= 1.0f && Positive(t.rest_mm_s) &&
+                  NonNegative(t.hold_s) && t.hold_s < t.timeout_s &&
+                  Finite(t.timeout_s);
+  return ok ? ParamError::kOk : ParamError::kTakeUp;
+}
+
+ParamError CheckOutput(const OutputParams& o) {
+  const bool ok =
+      NonNegative(o.tension_slew_n_per_s) && Finite(o.tension_slew_n_per_s);
+  return ok ? ParamError::kOk : ParamError::kOutput;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -107,6 +144,19 @@ const char* ToString(ParamError e) {
       return "limits (0x2060)";
     case ParamError::kDistribution:
       return "tension distribution (0x2070)";
+    case ParamError::kTiming:
+      return "control timing (0x2080): overrun drain interval";
+    case ParamError::kFilters:
+      return "signal filters (0x2081): a cut-off below 0 or not finite";
+    case ParamError::kFaultThresholds:
+      return "fault thresholds (0x2082): below 0, not finite, or a low "
+             "tension fraction of 1 or more";
+    case ParamError::kTakeUp:
+      return "take-up (0x2083): taut fraction not above 0x2082 sub 1 and "
+             "at most 1, rest speed, or not hold time < timeout";
+    case ParamError::kOutput:
+      return "position loop output (0x2084): a slew limit below 0 or not "
+             "finite";
   }
   return "unknown";
 }
@@ -124,6 +174,13 @@ ParamError Validate(const Parameters& p) {
     e = CheckDistribution(p.distribution, p.limits.min_tension_n,
                           p.CommandMaxTension());
   }
+  if (e == ParamError::kOk) e = CheckTiming(p.timing);
+  if (e == ParamError::kOk) e = CheckFilters(p.filters);
+  if (e == ParamError::kOk) e = CheckFaultThresholds(p.faults);
+  if (e == ParamError::kOk) {
+    e = CheckTakeUp(p.take_up, p.faults.low_tension_fraction);
+  }
+  if (e == ParamError::kOk) e = CheckOutput(p.output);
   return e;
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/generated/prototype_arm.h"
@@ -109,6 +110,34 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
        ParamError::kLimits},
       {"no residual limit", [](Parameters* p) { p->limits.fk_residual_mm = 0; },
        ParamError::kLimits},
+      {"overrun never drains",
+       [](Parameters* p) { p->timing.overrun_drain_steps = 0; },
+       ParamError::kTiming},
+      {"negative tension cut-off",
+       [](Parameters* p) { p->filters.tension_cutoff_hz = -1.0f; },
+       ParamError::kFilters},
+      {"infinite rate cut-off",
+       [](Parameters* p) {
+         p->filters.rate_cutoff_hz = std::numeric_limits<float>::infinity();
+       },
+       ParamError::kFilters},
+      {"low-tension fraction 1",
+       [](Parameters* p) { p->faults.low_tension_fraction = 1.0f; },
+       ParamError::kFaultThresholds},
+      {"negative joint margin",
+       [](Parameters* p) { p->faults.joint_margin_rad = -0.01f; },
+       ParamError::kFaultThresholds},
+      {"taut below the low-tension fault",
+       [](Parameters* p) {
+         p->take_up.taut_fraction = p->faults.low_tension_fraction;
+       },
+       ParamError::kTakeUp},
+      {"hold longer than the timeout",
+       [](Parameters* p) { p->take_up.hold_s = p->take_up.timeout_s; },
+       ParamError::kTakeUp},
+      {"negative slew limit",
+       [](Parameters* p) { p->output.tension_slew_n_per_s = -1.0f; },
+       ParamError::kOutput},
   };
   for (const Case& c : cases) {
     Parameters p = good;

@@ -61,13 +61,15 @@ TEST(SafetyMonitor, ATensionHeldAboveTheMaximumFaults) {
   const Parameters p = FactoryParameters(testing::kShoulder);
   SafetyMonitor s(p);
   Inputs x(6);
-  const float high = (1.0f + kTensionHighMargin) * p.limits.max_tension_n;
+  const float high =
+      (1.0f + p.faults.high_tension_margin) * p.limits.max_tension_n;
   x.tension(2) = high + 1.0f;
   EXPECT_EQ(s.Check(x.in, kDt), 0);
   x.tension(2) = 30.0f;  // back: the persistence restarts
   EXPECT_EQ(s.Check(x.in, kDt), 0);
   x.tension(2) = high + 1.0f;
-  const int needed = static_cast<int>(std::ceil(kTensionPersistS / kDt));
+  const int needed =
+      static_cast<int>(std::ceil(p.faults.tension_persist_s / kDt));
   for (int k = 1; k < needed; ++k) EXPECT_EQ(s.Check(x.in, kDt), 0) << k;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultTensionHigh);
   EXPECT_EQ(s.Detail(kFaultTensionHigh).item, 3);
@@ -145,7 +147,8 @@ TEST(SafetyMonitor, TheFkResidualIsASensorConsistencyCheck) {
   x.in.drives_on = x.in.operation_enabled = true;
   EXPECT_EQ(s.Check(x.in, kDt),
             0);  // just enabled: the slack is being taken up
-  for (float t = 0.0f; t < kResidualSettleS; t += kDt) s.Check(x.in, kDt);
+  for (float t = 0.0f; t < p.faults.residual_settle_s; t += kDt)
+    s.Check(x.in, kDt);
   EXPECT_EQ(s.Check(x.in, kDt), kFaultFkResidual);
   EXPECT_FLOAT_EQ(s.Detail(kFaultFkResidual).value,
                   p.limits.fk_residual_mm + 0.5f);
@@ -167,7 +170,7 @@ TEST(SafetyMonitor, TheTakeUpSuspendsTheTautChecksUntilItsTimeout) {
   x.following(0) = 10.0f * p.limits.following_error_mm;
   x.in.fk_residual = 10.0f * p.limits.fk_residual_mm;
   x.joints(1) = p.geometry.upper_rad[1] + 1.0f;
-  const int steps = static_cast<int>(std::lround(kTakeUpTimeoutS / kDt));
+  const int steps = static_cast<int>(std::lround(p.take_up.timeout_s / kDt));
   for (int k = 1; k < steps; ++k) ASSERT_EQ(s.Check(x.in, kDt), 0) << k;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultTensionLow);
   EXPECT_EQ(s.Detail(kFaultTensionLow).item, 1);
@@ -183,16 +186,79 @@ TEST(SafetyMonitor, JointLimitsWithAMarginWhileDriven) {
   const Parameters p = FactoryParameters(testing::kElbow);  // alpha in [0, 140]
   SafetyMonitor s(p);
   Inputs x(2);
-  x.joints(0) = -0.5f * kJointLimitMarginRad;  // resting on the hard stop
+  x.joints(0) = -0.5f * p.faults.joint_margin_rad;  // resting on the hard stop
   EXPECT_EQ(s.Check(x.in, kDt), 0);
-  x.joints(0) = -2.0f * kJointLimitMarginRad;
+  x.joints(0) = -2.0f * p.faults.joint_margin_rad;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultJointLimit);
   EXPECT_EQ(s.Detail(kFaultJointLimit).item, 1);
   x.in.drives_on = x.in.operation_enabled = false;
   EXPECT_EQ(s.Check(x.in, kDt), 0);
   x.in.drives_on = true;
-  x.joints(0) = p.geometry.upper_rad[0] + 2.0f * kJointLimitMarginRad;
+  x.joints(0) = p.geometry.upper_rad[0] + 2.0f * p.faults.joint_margin_rad;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultJointLimit);
+}
+
+// The overrun budget (0x2080, defaults 10 and 100): one step late by the
+// limit is tolerated, one later than that faults at once, with the count.
+TEST(SafetyMonitor, OneStepTooLateIsALoopOverrun) {
+  const Parameters p = FactoryParameters(testing::kShoulder);
+  const uint32_t limit = p.timing.overrun_limit;
+  ASSERT_GT(limit, 0u);
+  SafetyMonitor s(p);
+  Inputs x(6);
+  x.in.missed_periods = limit;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
+  x.in.missed_periods = 0;
+  for (uint32_t k = 0; k < limit * p.timing.overrun_drain_steps; ++k) {
+    ASSERT_EQ(s.Check(x.in, kDt), 0);
+  }
+  x.in.missed_periods = limit + 1;
+  EXPECT_EQ(s.Check(x.in, kDt), kFaultLoopOverrun);
+  EXPECT_EQ(s.Detail(kFaultLoopOverrun).value, static_cast<float>(limit + 1));
+  // An event: the next step on time has no fault (a reset clears it).
+  x.in.missed_periods = 0;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
+}
+
+// Lateness that keeps coming faster than the bucket drains faults too,
+// though no single step is late by the limit; slower than that it never
+// does.
+TEST(SafetyMonitor, RepeatedLatenessUsesUpTheBudget) {
+  const Parameters p = FactoryParameters(testing::kShoulder);
+  const uint32_t drain = p.timing.overrun_drain_steps;
+  ASSERT_GT(drain, 2u);
+  Inputs x(6);
+  SafetyMonitor slow(p);  // one missed period every drain steps
+  for (int k = 0; k < 100000; ++k) {
+    x.in.missed_periods = k % drain == 0 ? 1 : 0;
+    ASSERT_EQ(slow.Check(x.in, kDt), 0) << k;
+  }
+  SafetyMonitor fast(p);  // one every drain / 2 steps
+  int tripped = -1;
+  for (int k = 0; k < 100000 && tripped < 0; ++k) {
+    x.in.missed_periods = k % (drain / 2) == 0 ? 1 : 0;
+    if (fast.Check(x.in, kDt) == kFaultLoopOverrun) tripped = k;
+  }
+  EXPECT_GT(tripped, 0);
+  // 2 in, 1 out per drain steps: the limit's slack lasts limit drains.
+  EXPECT_NEAR(tripped, static_cast<double>(p.timing.overrun_limit) * drain,
+              drain);
+}
+
+// With the drives off nothing is driven: no fault, and nothing carried
+// over into the next enable.
+TEST(SafetyMonitor, NoOverrunFaultWithTheDrivesOff) {
+  const Parameters p = FactoryParameters(testing::kShoulder);
+  SafetyMonitor s(p);
+  Inputs x(6);
+  x.in.drives_on = false;
+  x.in.operation_enabled = false;
+  x.in.missed_periods = 1000;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
+  x.in.drives_on = true;
+  x.in.operation_enabled = true;
+  x.in.missed_periods = p.timing.overrun_limit;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);
 }
 
 }  // namespace

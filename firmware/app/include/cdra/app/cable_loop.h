@@ -35,19 +35,26 @@
 // motion (-kd w, the position loop's kd); overspeed = w - v_max (or
 // w + v_max) when |w| > v_max brakes a cable that runs away on top.
 //
+// Slew limit (0x2084, 0 none): a position cable's output tension changes by
+// at most slew * dt per step, from the previous step's output (none before
+// the first step after a Reset), so a setpoint step or a sensor glitch does
+// not jerk the cables; a slewed output counts as a clip for the anti-windup
+// and for tension_limited.
+//
 // Hybrid (§5.3.1, eqs 5.1-5.2): the n position cables run the position PID
-// above with their optimal tensions fed forward, and integrate their whole
-// error: n lengths fix the n DOF of the pose, so no stretch is left over to
-// misread. The m - n force cables run the tension PI on their optimal
-// tensions, damped not against their drum's own motion (-kd w, which would
-// drag on every move of the platform, and the position cables, only able to
-// lower their tensions to T_min, could not overcome it on a fast one) but
-// against its motion relative to the platform's: -kd (w - w_rigid), w_rigid
-// the winding rate the platform's motion gives the cable, from the position
-// cables' measured rates (position_cables.h, ImpliedCableRates). That is
-// the stretch rate of the cable, the drum-cable mode the damping is for.
-// A cable that changes kind (also from or to the all-position law) starts
-// with its integrators cleared.
+// above with their optimal tensions fed forward, on the motion part of
+// their length error, (I - N) e, so that the stretch under the tensions is
+// not read as a pose error; their integral action is not in their commands
+// but the wrench estimate of IntegralTensions. The m - n force cables run the
+// tension PI on their optimal tensions, damped not against their drum's own
+// motion (-kd w, which would drag on every move of the platform, and the
+// position cables, only able to lower their tensions to T_min, could not
+// overcome it on a fast one) but against its motion relative to the platform's:
+// -kd (w - w_rigid), w_rigid the winding rate the platform's motion gives the
+// cable, from the position cables' measured rates (position_cables.h,
+// ImpliedCableRates). That is the stretch rate of the cable, the drum-cable
+// mode the damping is for. A cable that changes kind (also from or to the
+// all-position law) starts with its integrators cleared.
 #ifndef CDRA_APP_CABLE_LOOP_H_
 #define CDRA_APP_CABLE_LOOP_H_
 
@@ -130,8 +137,13 @@ class CableLoop {
   float max_speed_ = 0.0f;
   float min_tension_ = 0.0f;
   float max_tension_ = 0.0f;
+  float slew_n_per_s_ = 0.0f;
   bool taking_up_ = false;
-  core::CableMask position_mask_ = 0;        // the last step's position cables
+  core::CableMask position_mask_ = 0;     // the last step's position cables
+  bool slew_primed_ = false;              // last_position_ holds outputs
+  float last_position_[kMaxCables] = {};  // N, the previous step's outputs
+  // The output toward `t` within the slew limit of cable i's last one.
+  float Slew(int i, float t, float dt);
   float length_integral_[kMaxCables] = {};   // mm s
   float tension_integral_[kMaxCables] = {};  // N s
 };

@@ -112,6 +112,47 @@ struct DistributionParams {
   ControlLaw law;
 };
 
+// 0x2080: the overrun budget of the control step (safety_monitor.h, Loop
+// overrun): a leaky bucket that each missed control period fills by one and
+// each `overrun_drain_steps` steps drain by one; more than `overrun_limit`
+// in it is the fault.
+struct TimingParams {
+  uint16_t overrun_limit;        // periods; 0: the first missed period
+  uint16_t overrun_drain_steps;  // steps per period forgiven, >= 1
+};
+
+// 0x2081: the cut-offs of the first-order low-pass filters (low_pass.h) on
+// the measured signals; 0 passes a signal through.
+struct FilterParams {
+  float tension_cutoff_hz;  // the tension sensors, after 0x2040, 0x2041
+  float rate_cutoff_hz;     // the encoder-derived cable rates
+};
+
+// 0x2082: the thresholds of the tension, joint-limit and FK-residual faults
+// (safety_monitor.h).
+struct FaultThresholdParams {
+  float low_tension_fraction;  // of T_min (0x2060 sub 1)
+  float high_tension_margin;   // over T_max (0x2060 sub 2), a fraction
+  float tension_persist_s;     // a tension out of bounds this long faults
+  float joint_margin_rad;      // beyond the joint limits (0x2020, 0x2021)
+  float residual_settle_s;     // driven and taut this long before the FK
+                               // residual is judged
+};
+
+// 0x2083: the take-up of slack cables (take_up.h).
+struct TakeUpParams {
+  float taut_fraction;  // of T_min: a cable at or above it is taut
+  float rest_mm_s;      // and winding slower than this
+  float hold_s;         // every cable taut this long ends the take-up
+  float timeout_s;      // not done in this long: tension_low
+};
+
+// 0x2084: how fast the position loop's output tension may change, N/s per
+// cable (cable_loop.h); 0: no limit.
+struct OutputParams {
+  float tension_slew_n_per_s;
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -120,6 +161,11 @@ struct Parameters {
   LoopParams loop;
   LimitParams limits;
   DistributionParams distribution;
+  TimingParams timing;
+  FilterParams filters;
+  FaultThresholdParams faults;
+  TakeUpParams take_up;
+  OutputParams output;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -136,14 +182,21 @@ struct Parameters {
 // found inconsistent.
 enum class ParamError : uint8_t {
   kOk,
-  kModule,        // unconfigured joint, or not n + 1 <= cables <= 6
-  kGeometry,      // non-finite point, a cable of zero length, empty joint
-                  // range, non-positive home length
-  kActuation,     // non-positive counts, ratio, radius, speed or rating
-  kSensors,       // non-finite or zero gain, non-finite offset
-  kLoop,          // a negative or non-finite gain
-  kLimits,        // not 0 <= min < max, or non-positive windows
-  kDistribution,  // an unknown law, or not T_min <= level < the command max
+  kModule,           // unconfigured joint, or not n + 1 <= cables <= 6
+  kGeometry,         // non-finite point, a cable of zero length, empty joint
+                     // range, non-positive home length
+  kActuation,        // non-positive counts, ratio, radius, speed or rating
+  kSensors,          // non-finite or zero gain, non-finite offset
+  kLoop,             // a negative or non-finite gain
+  kLimits,           // not 0 <= min < max, or non-positive windows
+  kDistribution,     // an unknown law, or not T_min <= level < command max
+  kTiming,           // an overrun drain interval of 0
+  kFilters,          // a negative or non-finite cut-off
+  kFaultThresholds,  // a negative or non-finite threshold, or a low-tension
+                     // fraction of 1 or more
+  kTakeUp,  // not low-tension fraction < taut fraction <= 1, a rest speed
+            // <= 0, or not 0 <= hold time < timeout
+  kOutput,  // a negative or non-finite slew limit
 };
 
 const char* ToString(ParamError e);

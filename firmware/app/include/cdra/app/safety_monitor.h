@@ -3,22 +3,36 @@
 // machine latches them (drive_state_machine.h); this class only says which
 // are present now, and for the EMCY which cable or joint and what value.
 //
-// Thresholds:
+// Thresholds (0x2082, FaultThresholdParams; the take-up's timeout 0x2083):
 // - tension: the loops command [T_min, T_max] (0x2060 sub 1, 2), so a
 //   measurement sitting on a bound is normal. A fault is a cable held below
-//   kTensionLowFraction * T_min while operation is enabled past the take-up
-//   (slack or broken cable, dead sensor), a take-up not done within
-//   kTakeUpTimeoutS (the item: the slackest cable), or a
-//   cable above (1 + kTensionHighMargin) * T_max at any time (overload,
-//   collision), held kTensionPersistS: one noisy sample is no fault.
+//   low_tension_fraction * T_min while operation is enabled past the take-up
+//   (slack or broken cable, dead sensor), a take-up not done within its
+//   timeout (the item: the slackest cable), or a
+//   cable above (1 + high_tension_margin) * T_max at any time (overload,
+//   collision), held tension_persist_s: one noisy sample is no fault.
 // - following error: |l - l_ref| above 0x2060 sub 3 on any position-
 //   controlled cable while the drives are on.
 // - FK residual (fk_result.h): the redundant cables disagree with every
-//   rigid pose by more than 0x2060 sub 4, or no pose fits at all; checked
-//   whenever the module is configured.
+//   rigid pose by more than 0x2060 sub 4, or no pose fits at all; judged
+//   once the drives have been on past any take-up for residual_settle_s
+//   (in mode -3 the tension loop itself takes the slack up).
 // - joint limit: a measured angle beyond 0x2020/0x2021 by more than
-//   kJointLimitMarginRad while the drives are on past the take-up (the elbow
+//   joint_margin_rad while the drives are on past the take-up (the elbow
 //   rests on its lower limit, alpha = 0, so the margin absorbs sensor noise).
+// - loop overrun: the control step is a 1 kHz loop whose outputs (motor
+//   torques) stay as last written while it does not run, so a step that
+//   misses its deadline leaves the cables uncommanded. One late step is
+//   common and harmless (a flash write, an interrupt burst); lateness that
+//   is long or keeps coming is not. So the missed control periods go into a
+//   leaky bucket (0x2080): each missed period adds one, each
+//   `overrun_drain_steps` steps take one off, and more than `overrun_limit`
+//   in it while the drives are on is the fault. With the defaults (10, 100):
+//   a single step more than 10 periods late, or more than 1 % of the periods
+//   missed for long enough to use up the 10 of slack. The fault is an event:
+//   the bucket empties when it trips, so a fault reset clears it at once.
+//   With the drives off nothing is driven, and the bucket stays empty (a
+//   parameter save stalls the loop harmlessly there).
 #ifndef CDRA_APP_SAFETY_MONITOR_H_
 #define CDRA_APP_SAFETY_MONITOR_H_
 
@@ -30,15 +44,6 @@
 #include "cdra/core/types.h"
 
 namespace cdra::app {
-
-inline constexpr float kTensionLowFraction = 0.5f;
-inline constexpr float kTensionHighMargin = 0.1f;
-inline constexpr float kTensionPersistS = 0.05f;
-inline constexpr float kJointLimitMarginRad = 0.05f;
-// The FK residual is judged only once the drives have been on, past any
-// take-up (take_up.h), this long: in mode -3 the tension loop itself takes
-// the slack up.
-inline constexpr float kResidualSettleS = 0.5f;
 
 struct SafetyInputs {
   bool estop = false;
@@ -54,6 +59,9 @@ struct SafetyInputs {
   bool pose_known = false;                              // the FK below ran
   float fk_residual = 0.0f;                          // mm; +inf if no pose fits
   const core::JointVector<float>* joints = nullptr;  // measured
+  // Control periods that went by without a control step since the previous
+  // step (the scheduler's overruns, scheduler.h).
+  uint32_t missed_periods = 0;
 };
 
 // What an EMCY carries besides its code (errors.yaml emcy_frame): the cable
@@ -80,18 +88,26 @@ class SafetyMonitor {
   void CheckJoints(const core::JointVector<float>& q, FaultSet* present);
   void CheckTakeUp(const core::CableVector<float>& t, bool taking_up, float dt,
                    FaultSet* present);
+  void CheckOverrun(uint32_t missed, bool drives_on, FaultSet* present);
   void Record(Fault f, uint8_t item, float value);
 
   float low_n_ = 0.0f;
   float high_n_ = 0.0f;
   float following_mm_ = 0.0f;
   float residual_mm_ = 0.0f;
+  float persist_s_ = 0.0f;
+  float residual_settle_s_ = 0.0f;
+  float take_up_timeout_s_ = 0.0f;
   float lower_[3] = {};
   float upper_[3] = {};
   float low_time_[kMaxCables] = {};   // s below the low threshold
   float high_time_[kMaxCables] = {};  // s above the high threshold
   float driven_s_ = 0.0f;             // s since the drives came on
   float take_up_s_ = 0.0f;            // s of the current take-up
+  uint32_t overrun_limit_ = 0;
+  uint32_t overrun_drain_steps_ = 1;
+  uint32_t overrun_level_ = 0;  // missed periods in the bucket
+  uint32_t overrun_steps_ = 0;  // steps since the bucket last drained
   FaultDetail detail_[kFaultCount];
 };
 
