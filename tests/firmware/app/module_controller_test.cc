@@ -122,6 +122,17 @@ SetpointResult Target(ModuleController& c, const core::JointVector<float>& q) {
   return c.SetJointTarget(q, &joint);
 }
 
+// A target well inside the limits of each prototype module (k = 0, 1, 2),
+// far from home.
+Case FarTarget(int k) {
+  const Case cases[] = {
+      {testing::kShoulder, Joints({0.5f, 0.6f, 0.3f})},
+      {testing::kElbow, Joints({0.8f})},
+      {testing::kWrist, Joints({-1.0f, 0.5f, -0.4f})},
+  };
+  return cases[k];
+}
+
 class JointSetpoints : public ::testing::TestWithParam<int> {};
 
 // Each prototype module reaches a joint setpoint well inside its limits,
@@ -133,12 +144,7 @@ class JointSetpoints : public ::testing::TestWithParam<int> {};
 // pre-tension is only nearly balanced; over the wrist's 40 mm moment arms
 // a millimetre is 1.5 degrees. The integral test below removes it.
 TEST_P(JointSetpoints, ThePositionLoopConverges) {
-  const Case cases[] = {
-      {testing::kShoulder, Joints({0.5f, 0.6f, 0.3f})},
-      {testing::kElbow, Joints({0.8f})},
-      {testing::kWrist, Joints({-1.0f, 0.5f, -0.4f})},
-  };
-  const Case& c = cases[GetParam()];
+  const Case c = FarTarget(GetParam());
   Rig rig(FactoryParameters(c.node));
   rig.controller.Engage(Mode::kJointAngles);
   ASSERT_EQ(Target(rig.controller, c.target), SetpointResult::kAccepted);
@@ -574,12 +580,7 @@ class HybridLaw : public ::testing::TestWithParam<int> {};
 // other m - n at their optimal tensions within 10 %, every command within
 // [T_min, T_max], the platform within 3 degrees (a PD, as above).
 TEST_P(HybridLaw, EachModuleReachesItsTarget) {
-  const Case cases[] = {
-      {testing::kShoulder, Joints({0.5f, 0.6f, 0.3f})},
-      {testing::kElbow, Joints({0.8f})},
-      {testing::kWrist, Joints({-1.0f, 0.5f, -0.4f})},
-  };
-  const Case& c = cases[GetParam()];
+  const Case c = FarTarget(GetParam());
   Rig rig(HybridParameters(c.node));
   rig.controller.Engage(Mode::kJointAngles);
   ASSERT_EQ(Target(rig.controller, c.target), SetpointResult::kAccepted);
