@@ -152,12 +152,14 @@ def test_three_sims_boot_up_and_heartbeat_and_hear_each_other(bus: Bus) -> None:
 
 
 def test_frames_both_ways_nmt_and_sdo(bus: Bus) -> None:
+    # The sims start once the peer listens and boot within a few hundred ms, more on a loaded
+    # machine (a CI run saw node 2 miss the request at 0.8 s): the frames go at 1.2 s and after.
     frames = bus.peer(
-        1.6,
-        *("--send", "0.6", "0x000", "0100"),  # NMT start, all nodes
-        *("--send", "0.8", "0x602", "4017100000000000"),  # SDO upload 0x1017 from node 2
-        *("--send-fd", "0.9"),  # an FD frame: no classic node's business
-        *("--raw", "0.9", "deadbeef"),  # not msgpack at all
+        2.0,
+        *("--send", "1.0", "0x000", "0100"),  # NMT start, all nodes
+        *("--send", "1.2", "0x602", "4017100000000000"),  # SDO upload 0x1017 from node 2
+        *("--send-fd", "1.3"),  # an FD frame: no classic node's business
+        *("--raw", "1.3", "deadbeef"),  # not msgpack at all
     )
     answers = from_node(frames, 0x582)
     assert [a["data"] for a in answers] == ["4b17100064000000"], "0x1017 = 100 ms"
