@@ -100,7 +100,7 @@ CableLoopOutput CableLoop::Position(const core::CableVector<float>& length,
         PositionCable(i, e, motion_error(i), -rate(i), -ref_rate(i),
                       feedforward(i), true, dt, &out);
   }
-  position_mask_ = static_cast<core::CableMask>((1u << m) - 1u);
+  position_mask_ = core::AllCables(m);
   slew_primed_ = true;
   return out;
 }

@@ -89,6 +89,8 @@ void ModuleController::EstimatePose() {
   m_.rotation = fk.rotation;
   m_.joints = core::ModuleJoints(geometry_, fk.rotation);
   m_.fk_residual = fk.residual;
+  measured_structure_ =
+      core::Structure(geometry_, core::ComputeCables(geometry_, m_.rotation));
 }
 
 void ModuleController::Engage(Mode mode) {
@@ -240,12 +242,8 @@ core::CableVector<float> ModuleController::RigidRates(
   // At the measured pose: on a fast move the platform lags the reference
   // by tens of degrees, and the reference's A would map the position
   // cables' rates to the wrong motion.
-  if (!m_.pose_known) {
-    return core::ImpliedCableRates(structure_, position, m_.rate);
-  }
-  const core::StructureMatrix<float> A =
-      core::Structure(geometry_, core::ComputeCables(geometry_, m_.rotation));
-  return core::ImpliedCableRates(A, position, m_.rate);
+  return core::ImpliedCableRates(
+      m_.pose_known ? measured_structure_ : structure_, position, m_.rate);
 }
 
 bool ModuleController::HybridNow() const {
@@ -286,7 +284,7 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
 core::CableMask ModuleController::position_cables() const {
   if (!position_control()) return 0;
   if (hybrid_now_) return selector_.current().mask;
-  return static_cast<core::CableMask>((1u << params_.cables()) - 1u);
+  return core::AllCables(params_.cables());
 }
 
 bool ModuleController::target_reached() const {

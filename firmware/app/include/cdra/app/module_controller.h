@@ -193,6 +193,9 @@ class ModuleController {
   core::CableVector<float> feedforward_;
   CableProjector null_projector_;
   core::StructureMatrix<float> structure_;  // A at the reference pose
+  // A at the measured pose, updated with it by EstimatePose (100 Hz), not
+  // at every control step.
+  core::StructureMatrix<float> measured_structure_;
   bool feasible_ = false;
   bool carrying_ = false;  // this step's optimum carries wrench_
   core::WrenchVector<float> wrench_;

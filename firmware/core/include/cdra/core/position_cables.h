@@ -47,6 +47,11 @@ inline int CountCables(CableMask mask) {
   return count;
 }
 
+// Every one of m cables.
+inline CableMask AllCables(int m) {
+  return static_cast<CableMask>((1u << m) - 1u);
+}
+
 // s above for the position cables `mask` (n of A's m columns), or 0 when A
 // has rank < n. A is n x m.
 template <typename T>
