@@ -27,6 +27,8 @@ void ModuleController::Configure(const Parameters& p,
   tension_target_ = core::CableVector<float>::Zero(m);
   following_ = core::CableVector<float>::Zero(m);
   wrench_ = core::WrenchVector<float>::Zero(p.dof());
+  if (known_.size() != p.dof())
+    known_ = core::WrenchVector<float>::Zero(p.dof());
   feedforward_ = core::CableVector<float>::Zero(m);
   m_ = ModuleMeasurement{};
   m_.length = HomeLengths(p);
@@ -216,8 +218,8 @@ void ModuleController::UpdateFeedforward() {
   // estimate of the wrench to carry (cable_loop.h): the optimum shares it
   // among all the cables instead of leaving it to the n position cables,
   // which could only carry it down to T_min.
-  wrench_ = hybrid_now_ ? (A * loop_.IntegralTensions(m)).eval()
-                        : core::WrenchVector<float>::Zero(params_.dof());
+  wrench_ =
+      hybrid_now_ ? (known_ + A * loop_.IntegralTensions(m)).eval() : known_;
   const core::TensionSolution<float> optimum = core::MinimumNormTensions(
       A, wrench_, level, loop_.max_tension(), active_set_);
   if (optimum.status == core::TensionStatus::kOptimal) {

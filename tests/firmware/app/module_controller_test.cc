@@ -263,6 +263,35 @@ TEST(ModuleController, ALoadIsHeldWithoutCreep) {
   EXPECT_LE(rig.max_command, p.CommandMaxTension());
 }
 
+// A load the module knows of (set_known_moment: gravity, the payload) is
+// fed forward through the optimum, D = D_known in (5.1): without integral
+// action the cables carry it, and the elbow holds its target far closer
+// than the PD alone would with the load unknown.
+TEST(ModuleController, AKnownLoadIsFedForwardByTheOptimum) {
+  const auto settle = [](bool known) {
+    Parameters p = FactoryParameters(testing::kElbow);
+    p.loop.position_ki = 0.0f;
+    CablePlant::Config loaded;
+    loaded.load_nm = core::Vec3<double>(0.0, 2.0, 0.0);
+    Rig rig(p);
+    rig.plant = CablePlant(p, loaded);
+    if (known) {
+      rig.controller.set_known_moment(
+          core::WrenchVector<float>::Constant(1, -2000.0f));
+    }
+    rig.controller.Engage(Mode::kJointAngles);
+    EXPECT_EQ(Target(rig.controller, Joints({0.6f})),
+              SetpointResult::kAccepted);
+    rig.Run(4.0);
+    EXPECT_TRUE(rig.controller.distribution_feasible());
+    return JointDistance(rig.PlantJoints(), Joints({0.6f}));
+  };
+  const double unknown = settle(false);
+  const double known = settle(true);
+  EXPECT_LT(known, 0.25 * M_PI / 180) << "unknown: " << unknown;
+  EXPECT_GT(unknown, 5.0 * known) << "the feed-forward made no difference";
+}
+
 TEST(ModuleController, CableLengthSetpointsConverge) {
   Rig rig(FactoryParameters(testing::kWrist));
   rig.controller.Engage(Mode::kCableLengths);

@@ -145,6 +145,12 @@ class ModuleController {
   // D of the last optimum (N mm, the module's DOF entries): the moment the
   // cables exert, the hybrid law's estimate of the wrench to carry.
   const core::WrenchVector<float>& wrench() const { return wrench_; }
+  // The known part of D (N mm, the module's DOF entries, base axes): the
+  // moment the cables must exert to balance the loads the module knows of
+  // (gravity of the distal links, the payload), i.e. minus the loads'
+  // moment about the joint centre. Both laws add it to D; zero until set.
+  void set_known_moment(const core::WrenchVector<float>& d) { known_ = d; }
+  const core::WrenchVector<float>& known_moment() const { return known_; }
   // The cables under position control in the last step (bit i: cable i): n
   // of them under the hybrid law, all m under the all-position law or while
   // taking up, none in mode -3.
@@ -199,6 +205,7 @@ class ModuleController {
   bool feasible_ = false;
   bool carrying_ = false;  // this step's optimum carries wrench_
   core::WrenchVector<float> wrench_;
+  core::WrenchVector<float> known_;
   core::PositionCableSelector selector_;
   float conditioning_ = 0.0f;
   bool hybrid_now_ = false;  // the last Drive ran the hybrid law
