@@ -54,8 +54,9 @@ float CableLoop::PositionCable(int i, float e, float e_integrated, float wind,
   out->speed_limited = out->speed_limited || governed;
   const float t_ff = core::Clamp(feedforward, min_tension_, max_tension_);
   const float t_wanted = t_ff + push + gains_.position_kd * (ref_wind - wind);
-  const float t =
-      Slew(i, core::Clamp(t_wanted, min_tension_, max_tension_), dt);
+  const float t_bounded = core::Clamp(t_wanted, min_tension_, max_tension_);
+  clipped_[i] = t_wanted - t_bounded;
+  const float t = Slew(i, t_bounded, dt);
   out->tension_limited = out->tension_limited || t != t_wanted;
   length_integral_[i] =
       Integrate(length_integral_[i], e_integrated, dt, t < t_wanted || governed,
@@ -128,6 +129,7 @@ CableLoopOutput CableLoop::Hybrid(const core::CableVector<float>& length,
                                   const core::CableVector<float>& optimum,
                                   const core::CableVector<float>& rigid_rate,
                                   const CableProjector& null_projector,
+                                  const core::StructureMatrix<float>& A,
                                   core::CableMask position, bool integrate,
                                   float dt) {
   const int m = static_cast<int>(length.size());
@@ -136,23 +138,32 @@ CableLoopOutput CableLoop::Hybrid(const core::CableVector<float>& length,
   CableLoopOutput out;
   out.tension.resize(m);
   const unsigned changed = static_cast<unsigned>(position ^ position_mask_);
+  core::JointVector<float> unexerted =
+      core::JointVector<float>::Zero(A.rows());
   for (int i = 0; i < m; ++i) {
     if (changed & (1u << i)) {
       length_integral_[i] = 0.0f;
       tension_integral_[i] = 0.0f;
     }
-    if (position & (1u << i)) {
-      const float e = motion_error(i);
-      const float integral = length_integral_[i];
-      out.tension(i) = PositionCable(i, e, e, -rate(i), -ref_rate(i),
-                                     optimum(i), false, dt, &out);
-      if (!integrate) length_integral_[i] = integral;
-    } else {
-      out.tension(i) = TensionCable(i, optimum(i), tension(i), -rate(i),
-                                    -rigid_rate(i), dt, &out);
-      // A force cable that becomes a position cable slews from here.
-      last_position_[i] = out.tension(i);
-    }
+    if (!(position & (1u << i))) continue;
+    const float e = motion_error(i);
+    const float integral = length_integral_[i];
+    out.tension(i) = PositionCable(i, e, e, -rate(i), -ref_rate(i), optimum(i),
+                                   false, dt, &out);
+    if (!integrate) length_integral_[i] = integral;
+    unexerted += A.col(i) * clipped_[i];
+  }
+  // What the position cables' PID asked for beyond their bounds, the force
+  // cables exert: a position cable can only pay out down to T_min, and on a
+  // fast move the platform would run on under the force cables' tensions.
+  const core::CableVector<float> share =
+      core::ForceCableShares(A, position, unexerted);
+  for (int i = 0; i < m; ++i) {
+    if (position & (1u << i)) continue;
+    out.tension(i) = TensionCable(i, optimum(i) + share(i), tension(i),
+                                  -rate(i), -rigid_rate(i), dt, &out);
+    // A force cable that becomes a position cable slews from here.
+    last_position_[i] = out.tension(i);
   }
   position_mask_ = position;
   slew_primed_ = true;

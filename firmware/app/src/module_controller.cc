@@ -241,11 +241,7 @@ void ModuleController::UpdateFeedforward() {
 
 core::CableVector<float> ModuleController::RigidRates(
     core::CableMask position) const {
-  // At the measured pose: on a fast move the platform lags the reference
-  // by tens of degrees, and the reference's A would map the position
-  // cables' rates to the wrong motion.
-  return core::ImpliedCableRates(
-      m_.pose_known ? measured_structure_ : structure_, position, m_.rate);
+  return core::ImpliedCableRates(MeasuredStructure(), position, m_.rate);
 }
 
 bool ModuleController::HybridNow() const {
@@ -264,7 +260,8 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
       const core::CableMask position = selector_.current().mask;
       out_ = loop_.Hybrid(m_.length, m_.rate, m_.tension, setpoint_.lengths(),
                           setpoint_.rates(), feedforward_, RigidRates(position),
-                          null_projector_, position, carrying_, dt);
+                          null_projector_, MeasuredStructure(), position,
+                          carrying_, dt);
     } else {
       out_ =
           loop_.Position(m_.length, m_.rate, setpoint_.lengths(),

@@ -113,6 +113,7 @@ class CableLoop {
                          const core::CableVector<float>& optimum,
                          const core::CableVector<float>& rigid_rate,
                          const CableProjector& null_projector,
+                         const core::StructureMatrix<float>& A,
                          core::CableMask position, bool integrate, float dt);
   // The tensions (N) of the hybrid position cables' integral action, ki I,
   // zero on the other cables: A times this is the moment they ask for, the
@@ -142,6 +143,9 @@ class CableLoop {
   core::CableMask position_mask_ = 0;     // the last step's position cables
   bool slew_primed_ = false;              // last_position_ holds outputs
   float last_position_[kMaxCables] = {};  // N, the previous step's outputs
+  // N, how far the last PositionCable of each cable was clipped at a
+  // tension bound (wanted minus bounded; 0 within the bounds).
+  float clipped_[kMaxCables] = {};
   // The output toward `t` within the slew limit of cable i's last one.
   float Slew(int i, float t, float dt);
   float length_integral_[kMaxCables] = {};   // mm s

@@ -180,6 +180,12 @@ class ModuleController {
   // The rates the platform's measured motion gives every cable, from the
   // position cables' measured rates (position_cables.h).
   core::CableVector<float> RigidRates(core::CableMask position) const;
+  // A at the measured pose, or at the reference pose while none is known:
+  // on a fast move the platform lags the reference by tens of degrees, and
+  // the reference's A would map rates and moments for the wrong pose.
+  const core::StructureMatrix<float>& MeasuredStructure() const {
+    return m_.pose_known ? measured_structure_ : structure_;
+  }
   // The references from the measured state, the integrators cleared.
   void EngageReference();
   // The end of the take-up: the references again from the now taut cables,

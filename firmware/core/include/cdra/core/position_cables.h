@@ -26,6 +26,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <cstdint>
 
 #include "cdra/core/scalar.h"
@@ -112,6 +113,37 @@ CableVector<T> ImpliedCableRates(const StructureMatrix<T>& A, CableMask mask,
   const JointVector<T> x = lu.solve(rate_pos);
   implied = A.transpose() * x;
   return implied;
+}
+
+// The force cables' share of a moment the position cables `mask` could not
+// exert (their commands clipped at a tension bound): the minimum-norm
+// least-squares delta over the force cables with A_force delta = W, zeros on
+// the position cables. With m - n = n force cables (the 6-on-3 and 2-on-1
+// modules) A_force is square and, for a choice with N_force well
+// conditioned, invertible: the force cables exert W exactly. All zeros when
+// A_force has no rank.
+template <typename T>
+CableVector<T> ForceCableShares(const StructureMatrix<T>& A, CableMask mask,
+                                const JointVector<T>& w) {
+  using Block = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic,
+                              Eigen::ColMajor, 3, kMaxCables>;
+  const int n = static_cast<int>(A.rows());
+  const int m = static_cast<int>(A.cols());
+  CableVector<T> share = CableVector<T>::Zero(m);
+  const int k = m - CountCables(mask);
+  if (k <= 0) return share;
+  Block a_force(n, k);
+  for (int i = 0, j = 0; i < m; ++i) {
+    if (!(mask & (1u << i))) a_force.col(j++) = A.col(i);
+  }
+  const Eigen::JacobiSVD<Block, Eigen::FullPivHouseholderQRPreconditioner> svd(
+      a_force, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  if (svd.rank() == 0) return share;
+  const CableVector<T> x = svd.solve(w);
+  for (int i = 0, j = 0; i < m; ++i) {
+    if (!(mask & (1u << i))) share(i) = x(j++);
+  }
+  return share;
 }
 
 struct PositionCableChoice {
