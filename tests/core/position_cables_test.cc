@@ -255,5 +255,46 @@ TEST(PositionCablesTest, ImpliedRatesOfNoChoiceAreZero) {
             0.0);
 }
 
+// The force cables' share of a moment the position cables could not exert:
+// with m - n = n force cables the share exerts it exactly, A_force d = W,
+// and the position cables get none of it. The thesis's four-cable example
+// (one force cable for three DOF) gets the least-squares share, the
+// component of W along its one column.
+TEST(PositionCablesTest, ForceCablesShareExertsTheUnexertedMoment) {
+  for (int module : {kShoulder, kElbow, kWrist}) {
+    const ModuleGeometry<double> g =
+        generated::PrototypeArm<double>().module[module];
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 20; ++trial) {
+      const JointVector<double> alpha =
+          JointVector<double>::Constant(1, u(rng));
+      const Mat3<double> R = g.type == JointType::kRevolute
+                                 ? ModuleRotation(g, alpha)
+                                 : RandomPose(&rng, 0.6);
+      const StructureMatrix<double> A = StructureAt(g, R);
+      const CableMask pos = BestPositionCables(A).mask;
+      JointVector<double> w(A.rows());
+      for (int k = 0; k < w.size(); ++k) w(k) = 1000.0 * u(rng);
+      const CableVector<double> share = ForceCableShares(A, pos, w);
+      EXPECT_LT((A * share - w).norm(), 1e-9 * w.norm()) << module;
+      for (int i = 0; i < g.cables(); ++i) {
+        if (pos & (1u << i)) {
+          EXPECT_EQ(share(i), 0.0);
+        }
+      }
+    }
+  }
+  const ModuleGeometry<double> g = FourCableExample<double>();
+  const Mat3<double> home = Mat3<double>::Identity();
+  const StructureMatrix<double> A = StructureAt(g, home);
+  const CableMask pos = 0x07;  // cable 4 alone on tension
+  const JointVector<double> w = Vec3<double>(300.0, -200.0, 100.0);
+  const CableVector<double> share = ForceCableShares(A, pos, w);
+  const Vec3<double> a4 = A.col(3);
+  EXPECT_NEAR(share(3), a4.dot(w) / a4.squaredNorm(), 1e-9 * w.norm());
+  EXPECT_EQ(share.head(3).cwiseAbs().maxCoeff(), 0.0);
+}
+
 }  // namespace
 }  // namespace cdra::core

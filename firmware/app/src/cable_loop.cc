@@ -138,8 +138,7 @@ CableLoopOutput CableLoop::Hybrid(const core::CableVector<float>& length,
   CableLoopOutput out;
   out.tension.resize(m);
   const unsigned changed = static_cast<unsigned>(position ^ position_mask_);
-  core::JointVector<float> unexerted =
-      core::JointVector<float>::Zero(A.rows());
+  core::JointVector<float> unexerted = core::JointVector<float>::Zero(A.rows());
   for (int i = 0; i < m; ++i) {
     if (changed & (1u << i)) {
       length_integral_[i] = 0.0f;
