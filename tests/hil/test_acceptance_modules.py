@@ -47,6 +47,8 @@ def rotation_angle(a: np.ndarray, b: np.ndarray) -> float:
 @pytest.mark.parametrize("node_id", sorted(NODES))
 def test_module_follows_random_targets(clean: Host, sims: Sims, node_id: int) -> None:
     h, t = clean, clean.transport
+    if t.name != "udp_multicast":
+        pytest.skip("the acceptance runs on udp_multicast (the VM's vcan run keeps a reduced set)")
     name = NODES[node_id]
     module = cdra.Arm.load().module(name)
     sims.power_cycle(node_id, h.arm)
