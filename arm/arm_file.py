@@ -20,6 +20,9 @@ FORMAT = "cdra-arm/1"
 DOF = {"spherical": 3, "revolute": 1}
 MAX_CABLES = 8  # cdra::core::kMaxCables
 COINCIDENT_MM = 1e-6
+# Standard gravity, m/s^2, pointing down -z: the prototype stands on its base
+# with the arm up at home (docs/arm-file.md, "Mass properties").
+STANDARD_GRAVITY: tuple[float, float, float] = (0.0, 0.0, -9.80665)
 DEFAULT_ARM = Path(__file__).with_name("prototype_arm.yaml")
 
 
@@ -41,6 +44,18 @@ class Transform:
 
 
 @dataclass(frozen=True)
+class LinkMass:
+    """The rigid link a module's platform carries, as one mass (docs/arm-file.md).
+
+    `com` is its centre of mass in mm, in the platform frame, from the joint
+    centre; a module without a `mass` block carries a massless link.
+    """
+
+    kg: float = 0.0
+    com: Vec3 = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
 class ModuleSpec:
     name: str
     joint: str  # "spherical" or "revolute"
@@ -49,6 +64,7 @@ class ModuleSpec:
     platform: list[Vec3]  # mm, platform frame, from the joint centre
     lower: Vec3  # rad: (alpha, 0, 0) or (phi, theta, sigma)
     upper: Vec3
+    mass: LinkMass = field(default_factory=LinkMass)
 
     @property
     def dof(self) -> int:
@@ -61,6 +77,7 @@ class ArmSpec:
     modules: dict[str, ModuleSpec]
     tool: Transform
     source: str = field(default="")
+    gravity: Vec3 = STANDARD_GRAVITY  # m/s^2, in the arm base frame {O}
 
 
 def load(path: str | Path | None = None) -> ArmSpec:
@@ -87,7 +104,7 @@ def load(path: str | Path | None = None) -> ArmSpec:
 def parse(doc: Any, source: str = "") -> ArmSpec:
     """Validates an already-parsed arm document."""
     root = _mapping(doc, "(top level)")
-    _known(root, "", ("format", "name", "units", "modules", "tool"))
+    _known(root, "", ("format", "name", "units", "modules", "tool", "gravity"))
     fmt = _field(root, "format", "")
     if fmt != FORMAT:
         raise ArmFileError(f"format: expected '{FORMAT}', got {fmt!r}")
@@ -105,16 +122,17 @@ def parse(doc: Any, source: str = "") -> ArmSpec:
         raise ArmFileError(f"modules.{unknown[0]}: unknown module (expected {', '.join(MODULE_NAMES)})")
     modules = {n: _module(n, _field(modules_doc, n, "modules."), to_rad) for n in MODULE_NAMES}
     tool = _transform(_field(root, "tool", ""), "tool")
+    gravity = _vec3(root["gravity"], "gravity") if "gravity" in root else STANDARD_GRAVITY
     name = root.get("name", source or "unnamed arm")
     if not isinstance(name, str):
         raise ArmFileError(f"name: expected a string, got {type(name).__name__}")
-    return ArmSpec(name=name, modules=modules, tool=tool, source=source)
+    return ArmSpec(name=name, modules=modules, tool=tool, source=source, gravity=gravity)
 
 
 def _module(name: str, doc: Any, to_rad: float) -> ModuleSpec:
     where = f"modules.{name}"
     m = _mapping(doc, where)
-    _known(m, where + ".", ("joint", "mount", "limits", "cables"))
+    _known(m, where + ".", ("joint", "mount", "limits", "cables", "mass"))
     joint = _field(m, "joint", where + ".")
     if joint != JOINT_OF_MODULE[name]:
         raise ArmFileError(f"{where}.joint: the {name} must be {JOINT_OF_MODULE[name]}, got {joint!r}")
@@ -134,7 +152,17 @@ def _module(name: str, doc: Any, to_rad: float) -> ModuleSpec:
         platform.append(_vec3(_field(cm, "platform", cw + "."), cw + ".platform"))
     _check_points(where, base, platform, revolute=(joint == "revolute"))
     lower, upper = _limits(_field(m, "limits", where + "."), where + ".limits", joint, to_rad)
-    return ModuleSpec(name, joint, mount, base, platform, lower, upper)
+    mass = _mass(m["mass"], where + ".mass") if "mass" in m else LinkMass()
+    return ModuleSpec(name, joint, mount, base, platform, lower, upper, mass)
+
+
+def _mass(doc: Any, where: str) -> LinkMass:
+    m = _mapping(doc, where)
+    _known(m, where + ".", ("kg", "com"))
+    kg = _field(m, "kg", where + ".")
+    if not _is_number(kg) or kg < 0.0:
+        raise ArmFileError(f"{where}.kg: expected a finite mass >= 0, got {kg!r}")
+    return LinkMass(kg=float(kg), com=_vec3(_field(m, "com", where + "."), where + ".com"))
 
 
 def _check_points(where: str, base: list[Vec3], platform: list[Vec3], revolute: bool) -> None:

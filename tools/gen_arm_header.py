@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generates a C++ header holding an arm file's geometry as ArmGeometry<T>.
+"""Generates a C++ header holding an arm file's geometry and masses as ArmGeometry<T>.
 
 The arm file (arm/prototype_arm.yaml by default) is the one
 declaration of the prototype's geometry; this turns it into
@@ -44,6 +44,8 @@ def module_lines(index: int, m) -> list[str]:
     out.append(f"  {g}.limits.lower = {vec(m.lower)};")
     out.append(f"  {g}.limits.upper = {vec(m.upper)};")
     out += transform(m.mount, f"a.mount[{index}]")
+    out.append(f"  a.link[{index}].kg = {lit(m.mass.kg)};")
+    out.append(f"  a.link[{index}].com = {vec(m.mass.com)};")
     return out
 
 
@@ -58,6 +60,7 @@ def main() -> int:
     for i, name in enumerate(arm_file.MODULE_NAMES):
         body += module_lines(i, spec.modules[name])
     body += transform(spec.tool, "a.tool")
+    body.append(f"  a.gravity = {vec(spec.gravity)};")
     body += ["  return a;", "}"]
     usings = [f"using core::{name};" for name in ("ArmGeometry", "JointType", "Mat3", "Vec3")]
     text = header_text(

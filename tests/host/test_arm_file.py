@@ -42,6 +42,27 @@ def test_prototype_matches_fig_3_9() -> None:
     assert (s.lower[0], s.upper[0]) == (-math.pi, math.pi)  # phi free
 
 
+def test_prototype_masses_weigh_about_1_kg_and_stand_up() -> None:
+    """§5.2.5: the assembled arm weighs about 1 kg; it stands with gravity -z in {O}."""
+    spec = arm_file.load()
+    masses = [spec.modules[n].mass for n in arm_file.MODULE_NAMES]
+    assert sum(m.kg for m in masses) == pytest.approx(1.0, abs=0.1)
+    assert all(m.kg > 0.0 for m in masses)
+    # Each centre of mass lies along its link, between the joint and the next joint (or the tool).
+    reach = (300.0, 200.0, 75.0)  # p_se, p_ew, p_wf
+    for m, length in zip(masses, reach, strict=True):
+        assert m.com[:2] == (0.0, 0.0) and 0.0 < m.com[2] < length
+    assert spec.gravity == (0.0, 0.0, -9.80665)
+
+
+def test_mass_and_gravity_are_optional(prototype_doc: Doc) -> None:
+    del prototype_doc["gravity"]
+    del prototype_doc["modules"]["elbow"]["mass"]
+    spec = arm_file.parse(prototype_doc)
+    assert spec.gravity == arm_file.STANDARD_GRAVITY
+    assert spec.modules["elbow"].mass == arm_file.LinkMass(0.0, (0.0, 0.0, 0.0))
+
+
 def test_geometry_reaches_the_core(arm: cdra.Arm) -> None:
     g = arm.modules["shoulder"].geometry
     assert (g.joint, g.dof, g.cables) == ("spherical", 3, 6)
@@ -150,6 +171,12 @@ REJECTED: list[tuple[str, Callable[[Doc], None], str]] = [
     ("unknown top field", _set("colour", "red"), "colour: unknown field"),
     ("typo in a cable", _set("modules.wrist.cables[0].platfrom", [0, 0, 1]), "modules.wrist.cables[0].platfrom"),
     ("unknown limit", _set("modules.elbow.limits.theta", [0, 1]), "modules.elbow.limits.theta: unknown limit"),
+    # mass properties
+    ("negative mass", _set("modules.elbow.mass.kg", -1), "modules.elbow.mass.kg: expected a finite mass >= 0"),
+    ("mass as text", _set("modules.elbow.mass.kg", "1 kg"), "modules.elbow.mass.kg: expected a finite mass"),
+    ("no centre of mass", _delete("modules.wrist.mass.com"), "modules.wrist.mass.com: missing field"),
+    ("typo in a mass", _set("modules.wrist.mass.kgs", 1), "modules.wrist.mass.kgs: unknown field"),
+    ("gravity of 2", _set("gravity", [0, -9.8]), "gravity: expected 3 finite numbers"),
 ]
 
 

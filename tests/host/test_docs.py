@@ -32,7 +32,12 @@ def test_arm_file_page_shows_the_shipped_prototype() -> None:
     block = code_blocks((DOCS / "arm-file.md").read_text(), "yaml")[0]
     shown = arm_file.parse(yaml.safe_load(block))
     shipped = arm_file.load()
-    assert (shown.name, shown.modules, shown.tool) == (shipped.name, shipped.modules, shipped.tool)
+    assert (shown.name, shown.modules, shown.tool, shown.gravity) == (
+        shipped.name,
+        shipped.modules,
+        shipped.tool,
+        shipped.gravity,
+    )
 
 
 def console_examples() -> list[tuple[str, str]]:

@@ -46,6 +46,20 @@ struct RigidTransform {
 
 enum ModuleIndex { kShoulder = 0, kElbow = 1, kWrist = 2, kModuleCount = 3 };
 
+// The rigid link a module's platform carries (the shoulder's: the upper arm
+// with the elbow's base; the elbow's: the forearm with the wrist's base; the
+// wrist's: the hand and tool flange), as one point mass (docs/arm-file.md).
+template <typename T>
+struct LinkMass {
+  T kg = T(0);                    // mass
+  Vec3<T> com = Vec3<T>::Zero();  // centre of mass, mm, platform frame
+
+  template <typename U>
+  LinkMass<U> Cast() const {
+    return {U(kg), com.template cast<U>()};
+  }
+};
+
 template <typename T>
 struct ArmGeometry {
   // shoulder, elbow, wrist
@@ -55,6 +69,11 @@ struct ArmGeometry {
   RigidTransform<T> mount[kModuleCount];
   // wrist platform frame -> tool frame {F}.
   RigidTransform<T> tool;
+  // link[i]: the link module i's platform carries.
+  LinkMass<T> link[kModuleCount];
+  // Gravitational acceleration in {O}, m/s^2 (so that kg x m/s^2 x mm is a
+  // moment in N mm); the arm file declares it (zero for an arm built here).
+  Vec3<T> gravity = Vec3<T>::Zero();
 
   template <typename U>
   ArmGeometry<U> Cast() const {
@@ -62,8 +81,10 @@ struct ArmGeometry {
     for (int i = 0; i < kModuleCount; ++i) {
       a.module[i] = module[i].template Cast<U>();
       a.mount[i] = mount[i].template Cast<U>();
+      a.link[i] = link[i].template Cast<U>();
     }
     a.tool = tool.template Cast<U>();
+    a.gravity = gravity.template cast<U>();
     return a;
   }
 };
