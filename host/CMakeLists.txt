@@ -42,6 +42,7 @@ nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/statics.cc
   src/tension_distribution.cc
   src/position_cables.cc
+  src/gravity.cc
   src/lie.cc
   src/pose.cc)
 target_include_directories(_core PRIVATE ${CDRA_CORE_INCLUDE} ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -365,7 +365,11 @@ class Arm:
         self.spec = spec
         geometries = [_module_geometry(spec.modules[n]) for n in MODULE_NAMES]
         self.geometry = _core.ArmGeometry(
-            geometries, [_transform(spec.modules[n].mount) for n in MODULE_NAMES], _transform(spec.tool)
+            geometries,
+            [_transform(spec.modules[n].mount) for n in MODULE_NAMES],
+            _transform(spec.tool),
+            [(m.mass.kg, np.array(m.mass.com, dtype=np.float64)) for m in (spec.modules[n] for n in MODULE_NAMES)],
+            np.array(spec.gravity, dtype=np.float64),
         )
         self.modules = {n: Module(n, g) for n, g in zip(MODULE_NAMES, geometries, strict=True)}
 

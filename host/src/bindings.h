@@ -19,6 +19,7 @@ void BindVelocity(nanobind::module_& m);
 void BindPose(nanobind::module_& m);
 void BindTensionDistribution(nanobind::module_& m);
 void BindPositionCables(nanobind::module_& m);
+void BindGravity(nanobind::module_& m);
 
 }  // namespace cdra::host
 

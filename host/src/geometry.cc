@@ -7,6 +7,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,7 @@ namespace cdra::host {
 namespace {
 
 using Transform = std::pair<MatX, VecX>;
+using Mass = std::pair<double, VecX>;  // kg, centre of mass (mm)
 
 ModuleGeometryD MakeModule(const std::string& joint, const MatX& base,
                            const MatX& platform, const VecX& lower,
@@ -44,9 +46,12 @@ core::RigidTransform<double> ToTransform(const Transform& t, const char* what) {
   return {ToRotation(t.first, what), ToVec3(t.second, what)};
 }
 
+// The link masses and gravity are optional (an arm without them is
+// massless): the kinematics do not need them, the statics of gravity.h do.
 ArmGeometryD MakeArm(const std::vector<ModuleGeometryD>& modules,
                      const std::vector<Transform>& mounts,
-                     const Transform& tool) {
+                     const Transform& tool, const std::vector<Mass>& masses,
+                     const VecX& gravity) {
   Require(
       modules.size() == core::kModuleCount &&
           mounts.size() == core::kModuleCount,
@@ -61,6 +66,15 @@ ArmGeometryD MakeArm(const std::vector<ModuleGeometryD>& modules,
     a.mount[i] = ToTransform(mounts[i], "mount");
   }
   a.tool = ToTransform(tool, "tool");
+  Require(masses.empty() || masses.size() == core::kModuleCount,
+          "masses: expected none or three (shoulder, elbow, wrist)");
+  for (size_t i = 0; i < masses.size(); ++i) {
+    Require(std::isfinite(masses[i].first) && masses[i].first >= 0.0,
+            "masses: kg must be finite and >= 0");
+    a.link[i].kg = masses[i].first;
+    a.link[i].com = ToVec3(masses[i].second, "centre of mass");
+  }
+  a.gravity = ToVec3(gravity, "gravity");
   return a;
 }
 
@@ -106,7 +120,8 @@ void BindGeometry(nb::module_& m) {
       "The 7-DOF arm (§3.4): shoulder, elbow, wrist and the fixed mounts "
       "(previous body -> module base frame) and tool transforms (R, p).")
       .def(nb::new_(&MakeArm), nb::arg("modules"), nb::arg("mounts"),
-           nb::arg("tool"))
+           nb::arg("tool"), nb::arg("masses") = std::vector<Mass>(),
+           nb::arg("gravity") = VecX(VecX::Zero(3)))
       .def(
           "module",
           [](const ArmGeometryD& a, int i) {
@@ -124,7 +139,15 @@ void BindGeometry(nb::module_& m) {
           },
           nb::arg("index"))
       .def_prop_ro("tool",
-                   [](const ArmGeometryD& a) { return FromTransform(a.tool); });
+                   [](const ArmGeometryD& a) { return FromTransform(a.tool); })
+      .def_prop_ro("masses",
+                   [](const ArmGeometryD& a) {
+                     std::vector<Mass> out;
+                     for (const auto& l : a.link) out.emplace_back(l.kg, l.com);
+                     return out;
+                   })
+      .def_prop_ro("gravity",
+                   [](const ArmGeometryD& a) { return VecX(a.gravity); });
 
   m.def(
       "tool_pose",

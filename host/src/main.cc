@@ -21,4 +21,5 @@ NB_MODULE(_core, m) {
   cdra::host::BindPose(m);
   cdra::host::BindTensionDistribution(m);
   cdra::host::BindPositionCables(m);
+  cdra::host::BindGravity(m);
 }

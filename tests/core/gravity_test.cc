@@ -41,8 +41,7 @@ TEST(Gravity, GeneratedArmCarriesTheMasses) {
 TEST(Gravity, HomePoseStandsOnItsJoints) {
   // Every mass straight above its joints: no moment anywhere, any payload.
   const ArmGeometry<double> arm = generated::PrototypeArm<double>();
-  const GravityMoments<double> m =
-      KnownMoments(arm, ArmJoints<double>(), 5.0);
+  const GravityMoments<double> m = KnownMoments(arm, ArmJoints<double>(), 5.0);
   for (int k = 0; k < kModuleCount; ++k) {
     EXPECT_EQ(m.d[k].size(), arm.module[k].dof());
     EXPECT_LT(m.d[k].norm(), 1e-9) << k;
@@ -56,8 +55,8 @@ TEST(Gravity, ShoulderTiltedFlatByHand) {
   // arm 170, forearm 300 + 110, hand 500 + 50, tool 575; from E: 110, 250,
   // 275; from W: 50, 75. Payload 1 kg.
   const ArmGeometry<double> arm = generated::PrototypeArm<double>();
-  const GravityMoments<double> m = KnownMoments(
-      arm, Joints({0, kHalfPi, 0}, 0.0, {0, 0, 0}), 1.0);
+  const GravityMoments<double> m =
+      KnownMoments(arm, Joints({0, kHalfPi, 0}, 0.0, {0, 0, 0}), 1.0);
   const double s = 0.45 * 170 + 0.35 * 410 + 0.2 * 550 + 1.0 * 575;  // 905
   EXPECT_NEAR(m.d[kShoulder](0), 0.0, 1e-9);
   EXPECT_NEAR(m.d[kShoulder](1), -s * kG, 1e-9);
@@ -170,7 +169,8 @@ TEST(Gravity, TheOptimisersTensionsHoldIt) {
     const ModuleGeometry<double>& g = arm.module[k];
     const Mat3<double> r = ModuleRotation(g, ModuleJointVector(q, k));
     const StructureMatrix<double> a = Structure(g, ComputeCables(g, r));
-    const TensionSolution<double> t = MinimumNormTensions(a, m.d[k], 10.0, 250.0);
+    const TensionSolution<double> t =
+        MinimumNormTensions(a, m.d[k], 10.0, 250.0);
     ASSERT_EQ(t.status, TensionStatus::kOptimal) << k;
     EXPECT_LT((a * t.tensions - m.d[k]).norm(), 1e-6) << k;
     EXPECT_GE(t.tensions.minCoeff(), 10.0 - 1e-9);
