@@ -9,6 +9,8 @@ worst-case bit stuffing (od_model.frame_bits):
   - node heartbeats at 1 / 0x1017, the host heartbeat at bus.yaml host.heartbeat_period_ms;
   - EMCY at 1 / 0x1015 (the EMCY inhibit time), from every node;
   - bus.yaml budget.allowance_frames_per_s 8-byte frames for SDO and NMT traffic.
+The peer RPDOs (0x1401, 0x1402) are not configured in the EDS (COB-ID 0x80000000): the node
+points them at the other modules' TPDO1s, frames counted already, so they add none.
 A stream whose rate nothing bounds (an event-driven PDO without inhibit time, an EMCY
 without inhibit time, an event-driven RPDO) is an error, not a guess.
 

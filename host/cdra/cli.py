@@ -19,6 +19,7 @@ from typing import Any, NoReturn, TextIO
 import numpy as np
 
 from cdra import commands as bus_commands
+from cdra import statics
 from cdra.arm import Arm, ClosureReport, FkSolution, IkSolution, TensionReport
 from cdra.arm_file import MODULE_NAMES
 from cdra.commands.common import show, table
@@ -141,7 +142,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="The minimum-norm cable tensions T with A T = D within [tmin, tmax] (thesis 5.3.1, "
         "5.1-5.2), by the controller's own solver, and the n cables its hybrid law keeps under position "
         "control. Batch request: "
-        '{"module": "...", "angles": [...], "moment": [...], "t_min": N, "t_max": N} (the last three optional).',
+        '{"module": "...", "angles": [...], "moment": [...], "t_min": N, "t_max": N} (the last three optional); '
+        'with gravity: "arm_angles": [7 values] instead of "angles", and "payload_kg".',
         epilog=UNITS_AND_FRAMES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -152,6 +154,19 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="'mx,my,mz' or 'my'",
         help="D, the moment the cables must exert (A T = D), N mm about the joint centre in the module's "
         "base frame; the elbow takes 'my' (or 'mx,my,mz' with mx = mz = 0); default 0",
+    )
+    tensions.add_argument(
+        "--arm-angles",
+        metavar="'7 angles'",
+        help="the whole arm's joint angles (rad: shoulder phi,theta,sigma, elbow alpha, wrist phi,theta,sigma) "
+        "instead of --angles: D then includes the known moment of gravity on the distal links and the payload "
+        "(docs/control.md), plus --moment if given",
+    )
+    tensions.add_argument(
+        "--payload",
+        type=_float_arg,
+        metavar="KG",
+        help="payload at the tool point, kg (with --arm-angles); default 0",
     )
     tensions.add_argument(
         "--tmin", type=_float_arg, metavar="N", help=f"lowest cable tension, N; default {TensionLimits.source('t_min')}"
@@ -261,13 +276,24 @@ def _optional_number(request: dict[str, Any], key: str) -> float | None:
 
 
 def _tensions(arm: Arm, request: dict[str, Any]) -> TensionReport:
-    req = _require_keys(request, ["module", "angles"], ["moment", "t_min", "t_max"])
+    optional = ["moment", "t_min", "t_max", "arm_angles", "payload_kg"]
+    loaded = isinstance(request, dict) and "arm_angles" in request
+    req = _require_keys(request, ["module"] if loaded else ["module", "angles"], optional)
     module = _module_name(req["module"])
     moment = req.get("moment")
     if moment is not None:
         moment = _number_list(_listed(moment), "moment")
-    angles = _number_list(_listed(req["angles"]), "angles")
-    return arm.tensions(module, angles, moment, _optional_number(req, "t_min"), _optional_number(req, "t_max"))
+    t_min, t_max = _optional_number(req, "t_min"), _optional_number(req, "t_max")
+    if not loaded:
+        if req.get("payload_kg") is not None:
+            raise BadInput("tensions: a payload needs the whole arm's pose (--arm-angles, 7 angles)")
+        angles = _number_list(_listed(req["angles"]), "angles")
+        return arm.tensions(module, angles, moment, t_min, t_max)
+    if "angles" in req:
+        raise BadInput("tensions: give --angles or --arm-angles, not both")
+    payload = _optional_number(req, "payload_kg")
+    joints = _number_list(_listed(req["arm_angles"]), "arm_angles")
+    return statics.loaded_tensions(arm, module, joints, 0.0 if payload is None else payload, moment, t_min, t_max)
 
 
 HANDLERS: dict[str, Callable[[Arm, dict[str, Any]], Any]] = {
@@ -288,9 +314,19 @@ def _request_from_args(args: argparse.Namespace) -> dict[str, Any]:
         if args.lengths is None:
             raise BadInput("fk: --lengths is required (or --batch)")
         return {"lengths": _json_text(args.lengths, "--lengths")}
-    if args.module is None or args.angles is None:
-        raise BadInput(f"{args.command}: --module and --angles are required (or --batch)")
-    request: dict[str, Any] = {"module": args.module, "angles": _angles_text(args.angles)}
+    if args.command == "tensions" and args.arm_angles is not None:
+        if args.module is None:
+            raise BadInput("tensions: --module is required (or --batch)")
+        request: dict[str, Any] = {"module": args.module, "arm_angles": _numbers_text(args.arm_angles, "arm-angles")}
+        if args.angles is not None:
+            request["angles"] = _angles_text(args.angles)
+        request["payload_kg"] = args.payload
+    else:
+        if args.module is None or args.angles is None:
+            raise BadInput(f"{args.command}: --module and --angles are required (or --batch)")
+        request = {"module": args.module, "angles": _angles_text(args.angles)}
+        if args.command == "tensions" and args.payload is not None:
+            request["payload_kg"] = args.payload
     if args.command == "tensions":
         if args.moment is not None:
             request["moment"] = _numbers_text(args.moment, "moment")
@@ -303,7 +339,7 @@ def _single_request_options(args: argparse.Namespace) -> list[str]:
         "ik": ["pose", "theta_os2"],
         "fk": ["lengths"],
         "closure": ["module", "angles"],
-        "tensions": ["module", "angles", "moment", "tmin", "tmax"],
+        "tensions": ["module", "angles", "moment", "tmin", "tmax", "arm_angles", "payload"],
     }[args.command]
     return ["--" + n.replace("_", "-") for n in names if getattr(args, n) is not None]
 
@@ -381,6 +417,7 @@ def _tensions_table(arm: Arm, r: TensionReport) -> list[str]:
     lines = [
         f"module:          {r.module} at {_joints_text(arm, r.module, r.angles)}",
         f"moment D:        {moment} N mm (A T = D)",
+        *_known_moment_line(r, moment_names),
         f"tension bounds:  {r.t_min:g} .. {r.t_max:g} N",
         f"feasible:        {feasible}",
         f"position cables: {' '.join(map(str, r.position_cables))} (conditioning {r.conditioning:.4f})",
@@ -394,6 +431,13 @@ def _tensions_table(arm: Arm, r: TensionReport) -> list[str]:
     out = io.StringIO()
     show(out, table(["cable", "control", "tension (N)", "on bound"], rows))
     return lines + out.getvalue().rstrip("\n").split("\n")
+
+
+def _known_moment_line(r: TensionReport, names: Sequence[str]) -> list[str]:
+    if not isinstance(r, statics.LoadedTensionReport):
+        return []
+    d = "  ".join(f"{name}={_num(x, 1)}" for name, x in zip(names, r.d_known, strict=True))
+    return [f"known moment:    {d} N mm (gravity, payload {r.payload_kg:g} kg)"]
 
 
 TABLES: dict[str, Callable[[Arm, Any], list[str]]] = {

@@ -10,6 +10,7 @@ run; this module validates input and packs results. The integrator's check of a 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -169,3 +170,40 @@ def feasible_fraction(
     rng = np.random.default_rng(seed)
     held = sum(arm_statics(arm, random_joints(arm, rng), payload_kg, t_min, t_max).feasible for _ in range(poses))
     return held / poses
+
+
+@dataclass(frozen=True)
+class LoadedTensionReport(TensionReport):
+    """A module's tensions for its known moment at a whole arm pose (plus an extra moment, if any):
+    `cdra tensions --arm-angles ... --payload KG`."""
+
+    payload_kg: float = 0.0
+    arm_angles: FloatArray | None = None  # the 7 joint coordinates, rad
+    d_known: FloatArray | None = None  # N mm, the module's base frame
+
+    def to_json(self) -> dict[str, Any]:
+        return super().to_json() | {
+            "payload_kg": self.payload_kg,
+            "arm_angles": _tolist(self.arm_angles),
+            "d_known": _tolist(self.d_known),
+        }
+
+
+def loaded_tensions(
+    arm: Arm,
+    module: str,
+    joints: Any,
+    payload_kg: float,
+    extra_moment: Any = None,
+    t_min: float | None = None,
+    t_max: float | None = None,
+) -> LoadedTensionReport:
+    """Module.tensions for D = D_known (gravity and payload at the 7 joint coordinates) + an extra
+    moment (N mm, default 0). Raises ValueError for bad input, SingularPoseError where rank A < n."""
+    q = joint_vector(joints)
+    m = arm.module(module)
+    d_known = known_moments(arm, q, payload_kg)[module]
+    extra = m.moment(extra_moment)
+    report = m.tensions(split_joints(q)[module], d_known + extra, t_min, t_max)
+    fields = {f.name: getattr(report, f.name) for f in dataclasses.fields(report)}
+    return LoadedTensionReport(**fields, payload_kg=float(payload_kg), arm_angles=q, d_known=d_known)

@@ -32,7 +32,10 @@ def canopen_maps(node_id: int) -> dict[str, Any]:
     node.rpdo.network = net
     node.tpdo.read(from_od=True)
     node.rpdo.read(from_od=True)
-    return {f"RPDO{k}": m for k, m in node.rpdo.map.items()} | {f"TPDO{k}": m for k, m in node.tpdo.map.items()}
+    # The peer RPDOs (RPDO2, RPDO3) are not configured in the EDS: the node points them at the
+    # other modules' TPDO1s at reset, frames the DBC has as those modules' TPDO1 messages.
+    rpdos = {f"RPDO{k}": m for k, m in node.rpdo.map.items() if m.enabled}
+    return rpdos | {f"TPDO{k}": m for k, m in node.tpdo.map.items()}
 
 
 @pytest.mark.parametrize("node_id", [1, 2, 3])
@@ -58,6 +61,7 @@ def test_dbc_has_every_pdo_heartbeat_and_emcy(dbc: Any, bus: dict) -> None:
     for role in NODE_IDS:
         assert {f"{role}_{p}" for p in ("RPDO1", "TPDO1", "TPDO2", "TPDO3", "TPDO4")} <= names
         assert {f"{role}_EMCY", f"{role}_heartbeat"} <= names
+        assert not {f"{role}_RPDO2", f"{role}_RPDO3"} & names  # the peers' TPDO1 frames
     assert {"NMT", "SYNC", "host_heartbeat"} <= names
 
 

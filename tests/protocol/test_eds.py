@@ -132,7 +132,7 @@ def test_node_id_relative_cob_ids(node_id: int, ods: dict) -> None:
 def test_device_info(ods: dict) -> None:
     info = ods[1].device_information
     assert 1_000_000 in info.allowed_baudrates
-    assert info.nr_of_RXPDO == 1
+    assert info.nr_of_RXPDO == 3  # RPDO1, and RPDO2-3 for the peers' TPDO1s
     assert info.nr_of_TXPDO == 4
     assert info.product_number == ods[1][0x1018][2].default
     assert info.granularity == 0, "static mapping"
@@ -224,15 +224,28 @@ def test_node_ids(bus: dict) -> None:
 def test_pdo_mapping_is_static_and_consistent(node_id: int, ods: dict) -> None:
     od = ods[node_id]
     pdos = od_model.pdos(od)
-    assert [p.name for p in pdos] == ["RPDO1", "TPDO1", "TPDO2", "TPDO3", "TPDO4"]
+    assert [p.name for p in pdos] == ["RPDO1", "RPDO2", "RPDO3", "TPDO1", "TPDO2", "TPDO3", "TPDO4"]
     for p in pdos:
-        assert p.enabled
+        # The peer RPDOs wait for the node to fill their COB-IDs from the roster at reset.
+        assert p.enabled == (p.name not in ("RPDO2", "RPDO3")), p.name
         assert p.dlc == 8
         mapping = od[(0x1600 if p.direction == "rx" else 0x1A00) + p.number - 1]
         assert all(v.access_type == "ro" for v in mapping.values()), "static mapping"
         for e in p.entries:
             assert e.var.pdo_mappable, e.var.name
             assert e.var.writable if p.direction == "rx" else e.var.readable, e.var.name
+
+
+def test_peer_rpdos_carry_a_tpdo1() -> None:
+    """RPDO2 and RPDO3 map a TPDO1's layout (statusword, three joint angles) into 0x2112, 0x2113."""
+    od = od_model.load_od(1)
+    pdos = {p.name: p for p in od_model.pdos(od)}
+    tpdo1 = [(e.var.data_type, e.var.factor) for e in pdos["TPDO1"].entries]
+    for name, index in (("RPDO2", 0x2112), ("RPDO3", 0x2113)):
+        p = pdos[name]
+        assert p.transmission_type == 255
+        assert [(e.var.index, e.var.subindex) for e in p.entries] == [(index, k) for k in range(1, 5)]
+        assert [(e.var.data_type, e.var.factor) for e in p.entries] == tpdo1
 
 
 @pytest.mark.parametrize("node_id", [1, 2, 3])

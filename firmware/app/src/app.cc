@@ -78,9 +78,11 @@ void App::OnReset(canopen::ResetKind kind) {
   reported_ = 0;
   heartbeat_fault_ = false;
   Reconfigure();
+  ConfigurePeers();
 }
 
 void App::OnSync(uint8_t /*counter*/) {
+  UpdateKnownMoment();
   od::Storage& v = values();
   if (v.capture_control != 1 || !controller_.configured()) return;
   const ModuleMeasurement& m = controller_.measurement();
@@ -90,10 +92,31 @@ void App::OnSync(uint8_t /*counter*/) {
   v.capture_control = 2;
 }
 
-void App::OnRpdoWritten(size_t /*pdo*/) {
-  // RPDO1's static mapping (cdra.eds): controlword, joint angle setpoints.
-  ApplyControlword();
-  ApplyJointSetpoint();
+void App::OnRpdoWritten(size_t pdo) {
+  const od::Storage& v = values();
+  const uint64_t now_us = board_.clock.NowMicros();
+  switch (pdo) {
+    case 0:  // RPDO1 (cdra.eds): controlword, joint angle setpoints
+      ApplyControlword();
+      ApplyJointSetpoint();
+      return;
+    case 1: {  // RPDO2, RPDO3: a peer's TPDO1 (known_moment.h)
+      const auto& s = v.peer_joint_state_1;
+      const int16_t a[3] = {s.peer_1_joint_angle_1, s.peer_1_joint_angle_2,
+                            s.peer_1_joint_angle_3};
+      known_moment_.OnPeer(0, a, now_us);
+      return;
+    }
+    case 2: {
+      const auto& s = v.peer_joint_state_2;
+      const int16_t a[3] = {s.peer_2_joint_angle_1, s.peer_2_joint_angle_2,
+                            s.peer_2_joint_angle_3};
+      known_moment_.OnPeer(1, a, now_us);
+      return;
+    }
+    default:
+      return;
+  }
 }
 
 // The host is gone (the node has raised EMCY 0x8130 and takes the NMT
@@ -165,8 +188,14 @@ void App::OnObjectWritten(const canopen::OdEntry& entry) {
     case od::kCommunicationCyclePeriodIndex:
       ApplyInterpolationPeriod();
       return;
+    case od::kRpdo2CommunicationParameterIndex:
+    case od::kRpdo3CommunicationParameterIndex:
+    case od::kPeerTimeoutIndex:
+      ConfigurePeers();
+      return;
     default:
       if (IsConfigurationIndex(entry.index)) Reconfigure();
+      if (entry.index == od::kModuleIndex) ConfigurePeers();
       return;
   }
 }
@@ -197,6 +226,47 @@ void App::Reconfigure() {
   safety_ = SafetyMonitor(p);
   ApplyInterpolationPeriod();
   ApplyTensionSetpoint();
+}
+
+void App::ConfigurePeers() {
+  od::Storage& v = values();
+  const int role = v.module.role;
+  const int self =
+      role >= 1 && role <= core::kModuleCount ? role - 1 : -1;  // roster index
+  uint32_t* cob[kPeerSlots] = {
+      &v.rpdo2_communication_parameter.cob_id_used_by_rpdo,
+      &v.rpdo3_communication_parameter.cob_id_used_by_rpdo};
+  int peer[kPeerSlots] = {-1, -1};
+  bool filled = false;
+  for (int k = 0; k < kPeerSlots; ++k) {
+    if (*cob[k] == kCobIdNotConfigured) {
+      *cob[k] = RosterPeerCobId(self, k);
+      filled = true;
+    }
+    const bool valid = (*cob[k] & kCobIdNotConfigured) == 0;
+    peer[k] = valid ? RosterModuleOfTpdo1(*cob[k] & 0x7FFu) : -1;
+  }
+  // The node read the PDOs' parameters before this reset hook (SDO writes
+  // of them it applies itself).
+  if (filled) node_.ConfigurePdos();
+  known_moment_.Configure(self, peer, uint32_t{v.peer_timeout} * 1000u);
+}
+
+void App::UpdateKnownMoment() {
+  od::Storage& v = values();
+  const bool own_known =
+      controller_.configured() && controller_.measurement().pose_known;
+  const int16_t own[3] = {v.joint_angle[0], v.joint_angle[1], v.joint_angle[2]};
+  const KnownMoment::Output out = known_moment_.Update(
+      own, own_known, v.payload_mass, v.gravity_compensation == 1,
+      board_.clock.NowMicros());
+  const bool fits =
+      controller_.configured() && out.d.size() == controller_.geometry().dof();
+  if (fits) controller_.set_known_moment(out.d);
+  for (int k = 0; k < 3; ++k) {
+    v.known_moment[k] = fits && k < out.d.size() ? out.d(k) : 0.0f;
+  }
+  v.known_moment_status = out.status;
 }
 
 bool App::HomingMode() const {

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import struct
 import time
 from pathlib import Path
@@ -13,7 +14,7 @@ import can
 
 from cdra.bus import protocol
 from cdra.bus.config import BusConfig, resolve
-from cdra.bus.errors import BusError
+from cdra.bus.errors import BusError, ParameterError
 from cdra.bus.network import (
     NMT_COMMANDS,
     EmcyLog,
@@ -30,6 +31,7 @@ from cdra.bus.udp_guard import check_udp_stays_local
 DEFAULT_SDO_TIMEOUT_S = 0.5
 DEFAULT_STATE_TIMEOUT_S = 2.0
 SDO_UPLOAD_REQUEST = 0x40  # CiA 301: initiate upload, client -> server
+PAYLOAD = (0x2110, 0)  # Payload mass, kg
 SCAN_PACING = 16  # probes sent back to back before a short pause (a virtual bus drops bursts)
 
 
@@ -138,6 +140,15 @@ class ArmBus:
         """Whether the node's heartbeat came within 1.5 producer periods (0x1017 default)."""
         rec = self.heartbeats.get(node_id)
         return rec is not None and time.monotonic() - rec.last < 1.5 * self.settings.producer_heartbeat_s
+
+    def set_payload(self, kg: float, nodes: list[ModuleNode] | None = None) -> None:
+        """The payload at the tool point, kg (0x2110 on every module, default the roster's): each
+        module adds its moment to the law's D at the next SYNC (docs/control.md, "Gravity and
+        payload"). ParameterError for a mass that is not finite or outside 0x2110's limits."""
+        if isinstance(kg, bool) or not isinstance(kg, int | float) or not math.isfinite(kg) or kg < 0:
+            raise ParameterError(f"payload: expected a finite mass >= 0 kg, got {kg!r}")
+        for node in nodes if nodes is not None else self.default_nodes():
+            node.set(PAYLOAD, float(kg))
 
     def nmt_broadcast(self, command: str) -> None:
         """One NMT command to every node (node id 0)."""

@@ -1,5 +1,5 @@
 """The bus commands of `cdra` (docs/bus.md), one module per group: scan (scan, status), drive
-(enable, disable, reset, quickstop), nmt, params, move, home, monitor and sim; common holds what they
+(enable, disable, reset, quickstop), nmt, params, move, home, monitor, sim and payload; common holds what they
 share.
 
 `register(subparsers)` adds them to the `cdra` parser; each sets `bus_handler`, which
@@ -16,7 +16,7 @@ import sys
 from typing import Any, TextIO
 
 from cdra.bus import BusError, RuntimeFault
-from cdra.commands import drive, home, monitor, move, nmt, params, scan, sim
+from cdra.commands import drive, home, monitor, move, nmt, params, payload, scan, sim
 from cdra.commands.common import one_line
 
 BUS_COMMANDS = (
@@ -32,8 +32,9 @@ BUS_COMMANDS = (
     "home",
     "monitor",
     "sim",
+    "payload",
 )
-GROUPS = (scan, drive, nmt, params, move, home, monitor, sim)  # in the order of BUS_COMMANDS
+GROUPS = (scan, drive, nmt, params, move, home, monitor, sim, payload)  # in the order of BUS_COMMANDS
 
 
 class BusInputError(ValueError):

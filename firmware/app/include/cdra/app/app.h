@@ -27,6 +27,7 @@
 
 #include "cdra/app/drive_state_machine.h"
 #include "cdra/app/homing.h"
+#include "cdra/app/known_moment.h"
 #include "cdra/app/module_controller.h"
 #include "cdra/app/od_binding.h"
 #include "cdra/app/safety_monitor.h"
@@ -97,6 +98,11 @@ class App : public canopen::NodeListener {
 
   // Re-reads the configuration objects into the controller.
   void Reconfigure();
+  // The peer RPDOs (their COB-IDs from the roster if not configured) and
+  // the known moment's slots and timeout (known_moment.h).
+  void ConfigurePeers();
+  // At SYNC: the known moment into the law and 0x2206/0x2207.
+  void UpdateKnownMoment();
   void ApplyControlword();
   void ApplyJointSetpoint();
   void ApplyLengthSetpoint();
@@ -132,6 +138,7 @@ class App : public canopen::NodeListener {
   PeriodicTask housekeeping_task_;
   ModuleController controller_;
   Homing homing_;
+  KnownMoment known_moment_;
   bool homing_start_bit_ = false;  // controlword bit 4 as last written
   bool homing_gains_ = false;      // the controller runs with 0x2093
   SafetyMonitor safety_;

@@ -66,6 +66,9 @@ class Node {
   // sent (after its inhibit time), an acyclic synchronous one at the next
   // SYNC.
   void TriggerTpdo(size_t pdo);
+  // Re-reads every PDO's parameters from the dictionary (after the
+  // application filled some at reset, e.g. the peer RPDOs' COB-IDs).
+  void ConfigurePdos();
 
  private:
   // The node's rules for downloads (see Write in node.cc).
@@ -84,7 +87,6 @@ class Node {
   void Reset(ResetKind kind);
   void SetState(NmtState next);
   void Configure();
-  void ConfigurePdos();
   void ConfigureHeartbeatConsumer();
 
   void Dispatch(const hal::CanFrame& frame, uint64_t now_us);
