@@ -278,6 +278,8 @@ def _optional_number(request: dict[str, Any], key: str) -> float | None:
 def _tensions(arm: Arm, request: dict[str, Any]) -> TensionReport:
     optional = ["moment", "t_min", "t_max", "arm_angles", "payload_kg"]
     loaded = isinstance(request, dict) and "arm_angles" in request
+    if loaded and "angles" in request:
+        raise BadInput("tensions: give --angles or --arm-angles, not both")
     req = _require_keys(request, ["module"] if loaded else ["module", "angles"], optional)
     module = _module_name(req["module"])
     moment = req.get("moment")
@@ -289,8 +291,6 @@ def _tensions(arm: Arm, request: dict[str, Any]) -> TensionReport:
             raise BadInput("tensions: a payload needs the whole arm's pose (--arm-angles, 7 angles)")
         angles = _number_list(_listed(req["angles"]), "angles")
         return arm.tensions(module, angles, moment, t_min, t_max)
-    if "angles" in req:
-        raise BadInput("tensions: give --angles or --arm-angles, not both")
     payload = _optional_number(req, "payload_kg")
     joints = _number_list(_listed(req["arm_angles"]), "arm_angles")
     return statics.loaded_tensions(arm, module, joints, 0.0 if payload is None else payload, moment, t_min, t_max)

@@ -3,6 +3,7 @@ through the C++ extension, checked against hand-computed moments and A t = D (th
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 
 import cdra
 from cdra.statics import arm_statics, feasible_fraction, known_moments
+from host_testing import run_cli
 
 G = 9.80665
 
@@ -64,3 +66,34 @@ def test_feasible_fraction_falls_with_the_payload(arm: cdra.Arm) -> None:
     fractions = [feasible_fraction(arm, kg, poses=200, seed=8, t_max=250.0) for kg in (0.0, 2.0, 5.0)]
     assert fractions[0] >= fractions[1] >= fractions[2]
     assert fractions[0] > fractions[2]
+
+
+def test_cli_tensions_with_the_arm_pose_and_a_payload() -> None:
+    args = ("tensions", "--module", "elbow", "--arm-angles", "0,1.0,0,0.5,0,0,0", "--payload", "1")
+    r = run_cli(*args, "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert list(doc)[:7] == ["tensions", "feasible", "position_cables", "conditioning", "moment", "t_min", "t_max"]
+    arm = cdra.Arm.load()
+    d = known_moments(arm, [0, 1.0, 0, 0.5, 0, 0, 0], 1.0)["elbow"]
+    assert doc["d_known"] == pytest.approx(list(d)) and doc["moment"] == pytest.approx(list(d))
+    assert doc["payload_kg"] == 1.0 and doc["feasible"]
+    # An extra moment adds to the known one.
+    extra = json.loads(run_cli(*args, "--moment", "500", "--json").stdout)
+    assert extra["moment"][0] == pytest.approx(d[0] + 500.0)
+    text = run_cli(*args).stdout
+    assert "known moment:" in text and "payload 1 kg" in text
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("--angles", "0.5", "--payload", "1"), "a payload needs the whole arm's pose"),
+        (("--arm-angles", "0,1,0"), "joints: expected 7 angles"),
+        (("--arm-angles", "0,0,0,0,0,0,0", "--angles", "0.5"), "give --angles or --arm-angles, not both"),
+        (("--arm-angles", "0,0,0,0,0,0,0", "--payload", "-2"), "payload: a mass cannot be negative"),
+    ],
+)
+def test_cli_tensions_rejects_bad_gravity_input(args: tuple[str, ...], message: str) -> None:
+    r = run_cli("tensions", "--module", "elbow", *args)
+    assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
