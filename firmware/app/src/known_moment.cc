@@ -28,8 +28,8 @@ uint32_t RosterPeerCobId(int self, int slot) {
 
 int RosterModuleOfTpdo1(uint32_t cob_id) {
   for (int i = 0; i < generated::kRosterSize; ++i) {
-    if (cob_id == kTpdo1Base + static_cast<uint32_t>(
-                                   generated::kRoster[i].node_id)) {
+    if (cob_id ==
+        kTpdo1Base + static_cast<uint32_t>(generated::kRoster[i].node_id)) {
       return i;
     }
   }
@@ -67,9 +67,9 @@ void KnownMoment::SetAngles(int module, const int16_t (&a)[3]) {
   }
 }
 
-KnownMoment::Output KnownMoment::Update(const int16_t (&own)[3],
-                                        bool own_known, float payload_kg,
-                                        bool enabled, uint64_t now_us) {
+KnownMoment::Output KnownMoment::Update(const int16_t (&own)[3], bool own_known,
+                                        float payload_kg, bool enabled,
+                                        uint64_t now_us) {
   Output out;
   out.d = core::WrenchVector<float>::Zero(last_.size());
   if (self_ < 0) return out;

@@ -21,9 +21,8 @@ constexpr double kAngleUnit = 1e-4;  // 0x2202, TPDO1: 0.0001 rad
 std::string Tpdo1(int16_t a0, int16_t a1, int16_t a2) {
   char hex[17];
   auto u = [](int16_t x) { return static_cast<uint16_t>(x); };
-  std::snprintf(hex, sizeof(hex), "3702%02X%02X%02X%02X%02X%02X",
-                u(a0) & 0xFF, u(a0) >> 8, u(a1) & 0xFF, u(a1) >> 8,
-                u(a2) & 0xFF, u(a2) >> 8);
+  std::snprintf(hex, sizeof(hex), "3702%02X%02X%02X%02X%02X%02X", u(a0) & 0xFF,
+                u(a0) >> 8, u(a1) & 0xFF, u(a1) >> 8, u(a2) & 0xFF, u(a2) >> 8);
   return hex;
 }
 
@@ -71,8 +70,7 @@ class KnownMomentTest : public ::testing::TestWithParam<int> {
     const double tol = 1e-5 * (1.0 + d.norm());
     for (int k = 0; k < 3; ++k) {
       const double want = k < d.size() ? d(k) : 0.0;
-      EXPECT_NEAR(h_->ReadFloat(0x2206, static_cast<uint8_t>(k + 1)), want,
-                  tol)
+      EXPECT_NEAR(h_->ReadFloat(0x2206, static_cast<uint8_t>(k + 1)), want, tol)
           << "component " << k;
     }
     const core::WrenchVector<float>& law = h_->app->controller().known_moment();

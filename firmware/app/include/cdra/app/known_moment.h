@@ -34,7 +34,7 @@ inline constexpr uint32_t kTpdo1Base = 0x180u;
 enum KnownMomentStatus : uint8_t {
   kPeer1Stale = 1u << 0,  // slot 1's angles stale or never received
   kPeer2Stale = 1u << 1,
-  kMomentHeld = 1u << 2,  // held at its last value: a peer is stale
+  kMomentHeld = 1u << 2,           // held at its last value: a peer is stale
   kCompensationApplied = 1u << 3,  // 0x2111 = 1 and every angle known
 };
 
