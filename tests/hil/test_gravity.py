@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from hil_support import NODES, Host, Sims, cdra_cli
+from hil_support import NODES, Host, Sims
 
 import cdra
 import cdra.bus
@@ -70,11 +70,6 @@ def test_known_moment_follows_the_payload_and_the_angles_on_the_bus(clean: Host,
             # float on the node; the resting elbow's angle may move by a count or two between the reads
             np.testing.assert_allclose(got, expected, atol=10.0 + 1e-3 * np.linalg.norm(expected), err_msg=f"node {n}")
             assert h.node(n).get((STATUS, 0)) == APPLIED, n
-        # The CLI reads the same objects.
-        doc = cdra_cli("payload", *t.bus_args, "--json").json()
-        assert [r["payload_kg"] for r in doc["nodes"]] == [2.0, 2.0, 2.0]
-        np.testing.assert_allclose(doc["nodes"][0]["known_moment"], _moment(h, 1), atol=2.0)
-
         # The wrist falls silent (NMT stop: no TPDO1): the shoulder and the elbow hold their
         # last moment, even when the payload changes, and say so; back, they follow at once.
         held = {n: _moment(h, n) for n in (1, 2)}

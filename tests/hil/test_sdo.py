@@ -67,6 +67,10 @@ def test_download_then_upload_every_type(clean: Host, data_type: int) -> None:
         assert node.upload(index, sub) == before
 
 
+# RPDO2, RPDO3: the other modules' TPDO1s (protocol/README.md, "PDO map").
+PEER_COB_IDS = [(0x1401, 1), (0x1402, 1)]
+
+
 def test_upload_every_object(clean: Host) -> None:
     """Every entry of the EDS uploads, with its type's size; the communication objects and
     identity hold their EDS values ($NODEID resolved)."""
@@ -80,7 +84,11 @@ def test_upload_every_object(clean: Host) -> None:
             if var.data_type in SIZES:
                 assert len(raw) == SIZES[var.data_type], f"0x{var.index:04X}:{var.subindex}"
             value = var.decode_raw(raw)
-            if var.index < 0x2000 and var.index not in RUNTIME and (var.index, var.subindex) != (0x1018, 4):
+            if (var.index, var.subindex) in PEER_COB_IDS:
+                # Not configured in the EDS: the node fills them from the roster at reset.
+                others = [m for m in NODES if m != n]
+                assert value == 0x180 + others[PEER_COB_IDS.index((var.index, var.subindex))], f"node {n}"
+            elif var.index < 0x2000 and var.index not in RUNTIME and (var.index, var.subindex) != (0x1018, 4):
                 assert value == var.default, f"node {n} 0x{var.index:04X}:{var.subindex} = {value!r}"
         with pytest.raises(SdoAbort) as e:
             node.upload(0x5FFF, 0)

@@ -97,3 +97,11 @@ def test_cli_tensions_with_the_arm_pose_and_a_payload() -> None:
 def test_cli_tensions_rejects_bad_gravity_input(args: tuple[str, ...], message: str) -> None:
     r = run_cli("tensions", "--module", "elbow", *args)
     assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+@pytest.mark.parametrize(
+    ("kg", "message"), [("-1", "expected a mass of 0 kg or more"), ("heavy", "expected a mass in kg")]
+)
+def test_cli_payload_rejects_a_bad_mass_in_one_line(kg: str, message: str) -> None:
+    r = run_cli("payload", kg)
+    assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
