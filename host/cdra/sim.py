@@ -1,10 +1,16 @@
-"""`cdra sim up | down | status`: the simulated arm, three cdra-sim processes (boards/sim).
+"""`cdra sim up | down | status | payload`: the simulated arm, cdra-sim processes (boards/sim).
 
 `up` starts one module controller per module of the default arm (the roster's node ids:
 shoulder 1, elbow 2, wrist 3) in the background, each with its pid file, log and
 parameter storage in the runtime directory, and waits until every one has booted (its
-boot-up or heartbeat on the bus). `down` stops them (SIGTERM, then SIGKILL). While they
-run, `cdra.bus.connect()` without arguments finds their bus (config layer 5).
+boot-up or heartbeat on the bus). With `arm=True` the three run in one process instead,
+`cdra-sim --arm`, their plants coupled by gravity (each node still has its own pid file,
+storage and state file; the pid is the same). `down` stops them (SIGTERM, then SIGKILL).
+While they run, `cdra.bus.connect()` without arguments finds their bus (config layer 5).
+
+`control()` sends a command to the coupled arm's runtime control channel (a UNIX datagram
+socket, `arm.ctl` in the runtime directory, boards/sim/README.md "Runtime control");
+`set_payload()` is its `payload KG`.
 
 The runtime directory and the state file there are the bus layer's (cdra.bus.sim_state),
 which reads them to find the sim's bus: the bus never imports this module. The executable:
@@ -14,12 +20,18 @@ $CDRA_SIM, else `cdra-sim` on PATH, else the repository's build tree.
 from __future__ import annotations
 
 import contextlib
+import json
 import os
+import secrets
 import shutil
 import signal
+import socket
 import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from cdra.bus import config as bus_config
 from cdra.bus import protocol
@@ -37,6 +49,8 @@ from cdra.bus.udp_guard import check_udp_stays_local
 
 ENV_EXE = "CDRA_SIM"
 SIM_INTERFACES = ("udp_multicast", "socketcan")
+CONTROL_NAME = "arm.ctl"  # the coupled arm's control socket in the runtime directory
+ARM_LOG = "arm.log"
 
 
 class SimError(BusError):
@@ -90,8 +104,11 @@ def up(
     state_files: bool = False,
     homing_clamps: bool = False,
     timeout: float = 10.0,
+    arm: bool = False,
+    payload_kg: float = 0.0,
 ) -> SimState:
-    """Starts the three module controllers of the default arm and waits until each has booted."""
+    """Starts the three module controllers of the default arm and waits until each has booted;
+    arm=True: the coupled arm in one process (`cdra-sim --arm`), with payload_kg at the tool tip."""
     folder = folder or runtime_dir()
     existing = read_state(folder)
     if existing is not None and any(n.alive for n in existing.nodes):
@@ -108,6 +125,8 @@ def up(
     check_udp_stays_local(cfg, allow_lan)
     if truth is not None and not Path(truth).is_file():
         raise SimError(f"truth file {truth} does not exist")
+    if payload_kg and not arm:
+        raise SimError("a payload needs the coupled arm (--arm): a module alone has no tool tip")
     exe = find_executable()
     clock, clock_name = _clock_args(clock_scale)
     folder.mkdir(parents=True, exist_ok=True)
@@ -115,28 +134,16 @@ def up(
     state = SimState(iface, chan, clock_name, str(folder), started=time.time())
     try:
         env = {**os.environ, ENV_DIR: str(folder)}
-        for module, node_id in protocol.settings().node_ids.items():
-            log = folder / f"node-{node_id}.log"
-            storage = folder / f"node-{node_id}.nvm"
-            args = [str(exe), "--node-id", str(node_id), "--module", module, "--interface", iface, "--channel", chan]
-            args += [*clock, "--storage", str(storage)]
-            if truth is not None:
-                args += ["--truth", str(Path(truth).resolve())]
-            if state_files:
-                args += ["--state-file", str(folder / f"node-{node_id}.state.json")]
-            if homing_clamps:
-                args.append("--homing-clamps")
-            with log.open("wb") as out:
-                proc = subprocess.Popen(
-                    args,
-                    stdin=subprocess.DEVNULL,
-                    stdout=out,
-                    stderr=subprocess.STDOUT,
-                    env=env,
-                    start_new_session=True,
-                )
-            (folder / f"node-{node_id}.pid").write_text(f"{proc.pid}\n")
-            state.nodes.append(SimNode(node_id, module, proc.pid, str(log), str(storage)))
+        common = ["--interface", iface, "--channel", chan, *clock]
+        if truth is not None:
+            common += ["--truth", str(Path(truth).resolve())]
+        if homing_clamps:
+            common.append("--homing-clamps")
+        if arm:
+            _start_arm(exe, common, folder, env, state, state_files, payload_kg)
+        else:
+            for module, node_id in protocol.settings().node_ids.items():
+                _start_module(exe, common, folder, env, state, state_files, module, node_id)
         write_state(folder, state)
         scale = clock_scale if clock_scale else 1.0
         listener.wait({n.node for n in state.nodes}, state, timeout / min(scale, 1.0))
@@ -146,6 +153,55 @@ def up(
     finally:
         listener.close()
     return state
+
+
+def _spawn(args: list[str], log: Path, env: dict[str, str]) -> int:
+    with log.open("wb") as out:
+        proc = subprocess.Popen(
+            args, stdin=subprocess.DEVNULL, stdout=out, stderr=subprocess.STDOUT, env=env, start_new_session=True
+        )
+    return proc.pid
+
+
+def _start_module(
+    exe: Path,
+    common: list[str],
+    folder: Path,
+    env: dict[str, str],
+    state: SimState,
+    state_files: bool,
+    module: str,
+    node_id: int,
+) -> None:
+    log = folder / f"node-{node_id}.log"
+    storage = folder / f"node-{node_id}.nvm"
+    args = [str(exe), "--node-id", str(node_id), "--module", module, *common, "--storage", str(storage)]
+    if state_files:
+        args += ["--state-file", str(folder / f"node-{node_id}.state.json")]
+    pid = _spawn(args, log, env)
+    (folder / f"node-{node_id}.pid").write_text(f"{pid}\n")
+    state.nodes.append(SimNode(node_id, module, pid, str(log), str(storage)))
+
+
+def _start_arm(
+    exe: Path,
+    common: list[str],
+    folder: Path,
+    env: dict[str, str],
+    state: SimState,
+    state_files: bool,
+    payload_kg: float,
+) -> None:
+    """One cdra-sim --arm: the three nodes in one process, one storage and state file each."""
+    log = folder / ARM_LOG
+    args = [str(exe), "--arm", *common, "--storage", str(folder / "node-{node}.nvm")]
+    args += ["--control", str(folder / CONTROL_NAME), "--payload", repr(float(payload_kg))]
+    if state_files:
+        args += ["--state-file", str(folder / "node-{node}.state.json")]
+    pid = _spawn(args, log, env)
+    for module, node_id in protocol.settings().node_ids.items():
+        (folder / f"node-{node_id}.pid").write_text(f"{pid}\n")
+        state.nodes.append(SimNode(node_id, module, pid, str(log), str(folder / f"node-{node_id}.nvm")))
 
 
 class _BootListener:
@@ -184,16 +240,15 @@ def down(folder: Path | None = None, timeout: float = 5.0) -> list[SimNode]:
     if state is None:
         return []
     running = [n for n in state.nodes if n.alive]
-    for n in running:
+    for pid in {n.pid for n in running}:  # the coupled arm: one pid for three nodes
         with contextlib.suppress(ProcessLookupError):
-            os.kill(n.pid, signal.SIGTERM)
+            os.kill(pid, signal.SIGTERM)
     end = time.monotonic() + timeout
     while any(n.alive for n in running) and time.monotonic() < end:
         time.sleep(0.02)
-    for n in running:
-        if n.alive:
-            with contextlib.suppress(ProcessLookupError):
-                os.kill(n.pid, signal.SIGKILL)
+    for pid in {n.pid for n in running if n.alive}:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, signal.SIGKILL)
     for n in state.nodes:
         with contextlib.suppress(FileNotFoundError):
             (folder / f"node-{n.node}.pid").unlink()
@@ -204,3 +259,50 @@ def down(folder: Path | None = None, timeout: float = 5.0) -> list[SimNode]:
 
 def last_log_line(node: SimNode) -> str:
     return _log_tail(node.log, 1)
+
+
+def _client_socket() -> tuple[socket.socket, Path | None]:
+    """A datagram socket bound to an address of its own (the sim answers there): an abstract one
+    on Linux (nothing to clean up), else a file in a fresh temporary folder."""
+    sock = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    if sys.platform == "linux":
+        sock.bind(f"\0cdra-sim-client-{os.getpid()}-{secrets.token_hex(4)}")
+        return sock, None
+    where = Path(tempfile.mkdtemp(prefix="cdra-sim-client-"))
+    sock.bind(str(where / "client"))
+    return sock, where
+
+
+def control(command: str, folder: Path | None = None, timeout: float = 2.0) -> dict[str, Any]:
+    """Sends one command (`payload 2.5`, `status`, `help`) to the running coupled arm's control
+    channel and returns its reply (a JSON object with "ok" true); SimError if it refuses or none
+    runs there."""
+    folder = folder or runtime_dir()
+    path = folder / CONTROL_NAME
+    if not path.exists():
+        raise SimError(f"no coupled arm runs in {folder} (no control socket {path.name}): cdra sim up --arm")
+    sock, where = _client_socket()
+    try:
+        sock.settimeout(timeout)
+        try:
+            sock.sendto(command.encode("ascii"), str(path))
+            reply = sock.recv(4096)
+        except (ConnectionRefusedError, FileNotFoundError):
+            raise SimError(f"no coupled arm runs in {folder} ({path.name} is left from a stopped one)") from None
+        except TimeoutError:
+            raise SimError(f"the coupled arm in {folder} did not answer within {timeout:g} s") from None
+    finally:
+        sock.close()
+        if where is not None:
+            shutil.rmtree(where, ignore_errors=True)
+    doc = json.loads(reply.decode("utf-8"))
+    if not doc.get("ok"):
+        raise SimError(f"cdra-sim: {doc.get('error', 'refused')}")
+    return doc
+
+
+def set_payload(kg: float, folder: Path | None = None) -> float:
+    """The payload at the coupled arm's tool tip from now on (kg); returns what the sim took."""
+    if not kg >= 0:
+        raise SimError(f"a payload is a mass >= 0 kg, not {kg:g}")
+    return float(control(f"payload {float(kg)!r}", folder)["payload_kg"])

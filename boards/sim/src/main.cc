@@ -6,17 +6,26 @@
 #include <signal.h>
 #include <time.h>
 
+#include <array>
 #include <cerrno>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "arm_simulation.h"
 #include "bus_port.h"
 #include "cdra/generated/prototype_arm.h"
+#include "cdra/generated/roster.h"
+#include "control_channel.h"
+#include "control_commands.h"
+#include "control_verbs.h"
 #include "estop.h"
 #include "file_storage.h"
+#include "mass_properties.h"
 #include "module_plant.h"
 #include "options.h"
 #include "pacer.h"
@@ -66,118 +75,241 @@ std::unique_ptr<BusPort> OpenBus(const Options& o, std::string* error) {
   return port;
 }
 
-bool LoadGeometry(const Options& o, core::ModuleGeometry<double>* g,
-                  std::string* error) {
-  if (o.truth.empty()) {
-    *g = generated::PrototypeArm<double>().module[o.module_index];
-    return true;
-  }
-  return ReadTruthFile(o.truth, o.module, g, error);
+bool LoadGeometry(const Options& o, int module_index,
+                  core::ModuleGeometry<double>* g, std::string* error) {
+  *g = generated::PrototypeArm<double>().module[module_index];
+  if (o.truth.empty()) return true;
+  return ReadTruthFile(o.truth, generated::kRoster[module_index].name, g,
+                       error);
 }
 
-PlantParams MakePlantParams(const Options& o, int cables) {
+// `start`: the module's angles at power-on (empty: home).
+PlantParams MakePlantParams(const Options& o, int module_index, int cables,
+                            std::vector<double> start) {
   PlantParams p;
-  p.platform = DefaultPlatform(o.module_index);
-  p.seed = o.seed;
+  p.platform = DefaultPlatform(module_index);
+  p.seed = o.seed + static_cast<uint32_t>(o.arm ? module_index : 0);
   TensionSensorParams sensor;
   sensor.noise_n = o.tension_noise_n;
+  sensor.gain_n_per_v = o.tension_gain_n_per_v;
+  sensor.offset_v = o.tension_offset_v;
   p.sensors.assign(cables, sensor);
-  p.start_joints = o.start_pose;
+  p.drive.torque_constant_nm_per_a = o.torque_constant_nm_per_a;
+  p.drive.current_limit_a = o.current_limit_a;
+  p.drive.torque_limit_nm = o.torque_limit_nm;
+  p.joint_stops.enabled = o.joint_stops;
+  p.start_joints = std::move(start);
   p.homing_clamps = o.homing_clamps;
   return p;
 }
 
-// Sleeps until wall time `deadline_us` or until the bus has a frame.
-void Wait(const BusPort& port, uint64_t deadline_us) {
+// Sleeps until wall time `deadline_us` or until one of `fds` has input.
+void Wait(const std::vector<int>& fds, uint64_t deadline_us) {
   const uint64_t now = WallMicros();
   if (deadline_us <= now) return;
   const uint64_t us = deadline_us - now;
   timespec timeout = {static_cast<time_t>(us / 1000000u),
                       static_cast<long>(us % 1000000u) * 1000};
-  pollfd fd = {port.fd(), POLLIN, 0};
-  ppoll(&fd, 1, &timeout, nullptr);
+  std::vector<pollfd> poll_fds;
+  for (const int fd : fds) {
+    if (fd >= 0) poll_fds.push_back({fd, POLLIN, 0});
+  }
+  ppoll(poll_fds.data(), poll_fds.size(), &timeout, nullptr);
+}
+
+std::string BusName(const Options& o) {
+  if (o.interface == BusInterface::kSocketCan) return "socketcan " + o.channel;
+  return "udp_multicast " + o.channel + ":" + std::to_string(o.port);
+}
+
+std::string ClockName(const Options& o) {
+  char clock[32] = "fast";
+  if (o.clock_scale > 0.0)
+    std::snprintf(clock, sizeof(clock), "x%g", o.clock_scale);
+  return clock;
 }
 
 std::string Describe(const Options& o, const ModulePlant& plant) {
   char text[512];
-  char clock[32] = "fast";
-  if (o.clock_scale > 0.0)
-    std::snprintf(clock, sizeof(clock), "x%g", o.clock_scale);
-  std::snprintf(
-      text, sizeof(text),
-      "cdra-sim: node %d, %s module (%d cables, %s geometry), on %s %s%s, "
-      "virtual clock %s, storage %s",
-      o.node_id, o.module.c_str(), plant.cables(),
-      o.truth.empty() ? "nominal" : "truth-file",
-      o.interface == BusInterface::kSocketCan ? "socketcan" : "udp_multicast",
-      o.channel.c_str(),
-      o.interface == BusInterface::kSocketCan
-          ? ""
-          : (":" + std::to_string(o.port)).c_str(),
-      clock, o.storage.c_str());
+  std::snprintf(text, sizeof(text),
+                "cdra-sim: node %d, %s module (%d cables, %s geometry), on %s, "
+                "virtual clock %s, storage %s",
+                o.node_id, o.module.c_str(), plant.cables(),
+                o.truth.empty() ? "nominal" : "truth-file", BusName(o).c_str(),
+                ClockName(o).c_str(), o.storage.c_str());
   return text;
 }
 
-int Run(const Options& o) {
+void PrintStop(int node_id, const Simulation& sim, const BusPort& port,
+               const Pacer& pacer) {
+  const BusStats& s = port.stats();
+  std::fprintf(stderr,
+               "cdra-sim: node %d stopped at %.3f s of virtual time; frames "
+               "sent %llu (%llu failed), received %llu, ignored %llu, "
+               "malformed %llu, overflowed %llu; fell behind the clock %u "
+               "times; scheduler overruns %u\n",
+               node_id, static_cast<double>(sim.now_us()) * 1e-6,
+               static_cast<unsigned long long>(s.sent),
+               static_cast<unsigned long long>(s.send_failed),
+               static_cast<unsigned long long>(s.received),
+               static_cast<unsigned long long>(s.ignored),
+               static_cast<unsigned long long>(s.malformed),
+               static_cast<unsigned long long>(s.overflowed), pacer.slips(),
+               sim.app().scheduler().TotalOverruns());
+}
+
+// The paced (or --fast) main loop shared by a module and the arm: `pump`
+// takes in frames and commands, `advance` runs to a virtual time, `now` is
+// the virtual time, `report` writes the state files.
+template <typename Pump, typename Advance, typename Now, typename Report>
+void MainLoop(const Options& o, const std::vector<int>& fds, Pacer* pacer,
+              Pump pump, Advance advance, Now now, Report report) {
+  pacer->Anchor(WallMicros(), now());
+  const uint64_t end_us = o.duration_s > 0.0
+                              ? static_cast<uint64_t>(o.duration_s * 1e6)
+                              : UINT64_MAX;
+  uint64_t next_state_us = 0;
+  while (!g_stop && now() < end_us) {
+    pump();
+    uint64_t target =
+        pacer->paced() ? pacer->Due(WallMicros(), now()) : now() + kQuantumUs;
+    if (target > end_us) target = end_us;
+    advance(target);
+    if (!o.state_file.empty() && now() >= next_state_us) {
+      report();
+      next_state_us = now() + kStatePeriodUs;
+    }
+    if (pacer->paced()) {
+      Wait(fds, pacer->WallAt((now() / kQuantumUs + 1) * kQuantumUs));
+    }
+  }
+}
+
+int RunModule(const Options& o) {
   std::string error;
   core::ModuleGeometry<double> geometry;
   FileStorage storage;
   std::unique_ptr<BusPort> port;
-  if (!LoadGeometry(o, &geometry, &error) ||
+  ControlChannel control;
+  if (!LoadGeometry(o, o.module_index, &geometry, &error) ||
       !storage.Open(o.storage, FileStorage::kDefaultSize, &error) ||
-      !(port = OpenBus(o, &error))) {
+      !(port = OpenBus(o, &error)) ||
+      (!o.control.empty() && !control.Open(o.control, &error))) {
     std::fprintf(stderr, "cdra-sim: %s\n", error.c_str());
     return 1;
   }
   InstallStopHandlers();
   SignalEStop::InstallHandlers();
   SignalEStop estop;
-  Simulation sim(geometry, MakePlantParams(o, geometry.cables()),
-                 static_cast<uint8_t>(o.node_id), *port, storage, estop);
+  Simulation sim(
+      geometry,
+      MakePlantParams(o, o.module_index, geometry.cables(), o.start_pose),
+      static_cast<uint8_t>(o.node_id), *port, storage, estop);
   if (!o.quiet) std::fprintf(stderr, "%s\n", Describe(o, sim.plant()).c_str());
-
   if (o.stall_at_s >= 0.0) {
     sim.StallAt(static_cast<uint64_t>(o.stall_at_s * 1e6),
                 static_cast<uint64_t>(o.stall_ms * 1e3));
   }
+  ControlCommands commands;
+  AddStatusCommand(
+      &commands, [&] { return sim.now_us(); }, nullptr);
   Pacer pacer(o.clock_scale);
-  pacer.Anchor(WallMicros(), sim.now_us());
   sim.Start();
-  const uint64_t end_us = o.duration_s > 0.0
-                              ? static_cast<uint64_t>(o.duration_s * 1e6)
-                              : UINT64_MAX;
-  uint64_t next_state_us = 0;
-  while (!g_stop && sim.now_us() < end_us) {
-    port->Pump();
-    sim.PollFirmware();  // frames are handled when they arrive
-    uint64_t target = pacer.paced() ? pacer.Due(WallMicros(), sim.now_us())
-                                    : sim.now_us() + kQuantumUs;
-    if (target > end_us) target = end_us;
-    sim.AdvanceTo(target);
-    if (!o.state_file.empty() && sim.now_us() >= next_state_us) {
-      WriteStateFile(o.state_file, StateJson(o.node_id, o.module, sim.plant()));
-      next_state_us = sim.now_us() + kStatePeriodUs;
-    }
-    if (pacer.paced()) {
-      Wait(*port, pacer.WallAt((sim.now_us() / kQuantumUs + 1) * kQuantumUs));
-    }
-  }
+  MainLoop(
+      o, {port->fd(), control.fd()}, &pacer,
+      [&] {
+        port->Pump();
+        sim.PollFirmware();  // frames are handled when they arrive
+        control.Poll([&](const std::string& c) { return commands.Handle(c); });
+      },
+      [&](uint64_t t) { sim.AdvanceTo(t); }, [&] { return sim.now_us(); },
+      [&] {
+        WriteStateFile(o.state_file,
+                       StateJson(o.node_id, o.module, sim.plant()));
+      });
   port->Pump();  // our last frames, for the counters
+  if (!o.quiet) PrintStop(o.node_id, sim, *port, pacer);
+  return 0;
+}
+
+// The module of the arm's index k: its slice of the arm's --start-pose.
+std::vector<double> ArmStartPose(const Options& o, int k) {
+  if (o.start_pose.empty()) return {};
+  const int first[] = {0, 3, 4, 7};
+  return std::vector<double>(o.start_pose.begin() + first[k],
+                             o.start_pose.begin() + first[k + 1]);
+}
+
+int RunArm(const Options& o) {
+  constexpr int kModules = core::kModuleCount;
+  std::string error;
+  std::array<FileStorage, kModules> storage;
+  std::array<std::unique_ptr<BusPort>, kModules> ports;
+  std::array<ArmModuleSetup, kModules> setup;
+  MassProperties masses = NominalMasses();
+  ControlChannel control;
+  bool ok = o.truth.empty() || ReadTruthMasses(o.truth, &masses, &error);
+  for (int k = 0; ok && k < kModules; ++k) {
+    ArmModuleSetup& m = setup[k];
+    m.node_id = static_cast<uint8_t>(generated::kRoster[k].node_id);
+    ok = LoadGeometry(o, k, &m.truth_mm, &error) &&
+         storage[k].Open(ForNode(o.storage, m.node_id),
+                         FileStorage::kDefaultSize, &error) &&
+         (ports[k] = OpenBus(o, &error)) != nullptr;
+    if (!ok) break;
+    m.plant = MakePlantParams(o, k, m.truth_mm.cables(), ArmStartPose(o, k));
+    m.can = ports[k].get();
+    m.storage = &storage[k];
+  }
+  if (!ok || !control.Open(o.control, &error)) {
+    std::fprintf(stderr, "cdra-sim: %s\n", error.c_str());
+    return 1;
+  }
+  InstallStopHandlers();
+  SignalEStop::InstallHandlers();
+  SignalEStop estop;
+  ArmSimulation arm(generated::PrototypeArm<double>(), masses, setup, estop);
+  arm.plant().set_payload_kg(o.payload_kg);
+  for (int k = 0; o.stall_at_s >= 0.0 && k < kModules; ++k) {
+    arm.module(k).StallAt(static_cast<uint64_t>(o.stall_at_s * 1e6),
+                          static_cast<uint64_t>(o.stall_ms * 1e3));
+  }
   if (!o.quiet) {
-    const BusStats& s = port->stats();
     std::fprintf(stderr,
-                 "cdra-sim: node %d stopped at %.3f s of virtual time; frames "
-                 "sent %llu (%llu failed), received %llu, ignored %llu, "
-                 "malformed %llu, overflowed %llu; fell behind the clock %u "
-                 "times; scheduler overruns %u\n",
-                 o.node_id, static_cast<double>(sim.now_us()) * 1e-6,
-                 static_cast<unsigned long long>(s.sent),
-                 static_cast<unsigned long long>(s.send_failed),
-                 static_cast<unsigned long long>(s.received),
-                 static_cast<unsigned long long>(s.ignored),
-                 static_cast<unsigned long long>(s.malformed),
-                 static_cast<unsigned long long>(s.overflowed), pacer.slips(),
-                 sim.app().scheduler().TotalOverruns());
+                 "cdra-sim: the coupled arm, nodes 1 2 3 (%s geometry, "
+                 "%.3g kg payload), on %s, virtual clock %s, storage %s, "
+                 "control %s\n",
+                 o.truth.empty() ? "nominal" : "truth-file", o.payload_kg,
+                 BusName(o).c_str(), ClockName(o).c_str(), o.storage.c_str(),
+                 o.control.c_str());
+  }
+  ControlCommands commands;
+  AddArmCommands(&commands, &arm.plant());
+  AddStatusCommand(
+      &commands, [&] { return arm.now_us(); }, &arm.plant());
+  std::vector<int> fds = {control.fd()};
+  for (const auto& p : ports) fds.push_back(p->fd());
+  Pacer pacer(o.clock_scale);
+  arm.Start();
+  MainLoop(
+      o, fds, &pacer,
+      [&] {
+        for (auto& p : ports) p->Pump();
+        arm.PollFirmware();
+        control.Poll([&](const std::string& c) { return commands.Handle(c); });
+      },
+      [&](uint64_t t) { arm.AdvanceTo(t); }, [&] { return arm.now_us(); },
+      [&] {
+        for (int k = 0; k < kModules; ++k) {
+          const int node = setup[k].node_id;
+          WriteStateFile(ForNode(o.state_file, node),
+                         StateJson(node, generated::kRoster[k].name,
+                                   arm.module(k).plant(), &arm.plant()));
+        }
+      });
+  for (int k = 0; k < kModules; ++k) {
+    ports[k]->Pump();
+    if (!o.quiet) PrintStop(setup[k].node_id, arm.module(k), *ports[k], pacer);
   }
   return 0;
 }
@@ -197,5 +329,6 @@ int main(int argc, char** argv) {
     std::fputs(cdra::sim::UsageText(), stdout);
     return 0;
   }
-  return cdra::sim::Run(options);
+  return options.arm ? cdra::sim::RunArm(options)
+                     : cdra::sim::RunModule(options);
 }

@@ -63,6 +63,7 @@ ModulePlant::ModulePlant(const core::ModuleGeometry<double>& geometry_mm,
     home_free_m_.push_back(home(i));
   }
   command_.assign(m, 0.0);
+  applied_.assign(m, 0.0);
   tension_.assign(m, 0.0);
   reading_.assign(m, 0.0f);
   for (int i = 0; i < m; ++i) reading_[i] = sensors_[i].Read(0.0, rng_);
@@ -108,6 +109,12 @@ Eigen::Vector3d ModulePlant::ClampMoment() const {
   return i * kOmega * (kOmega * back - 2.0 * tilt_rate);
 }
 
+Eigen::Vector3d ModulePlant::StopMoment() const {
+  return JointStopMoment(geometry_m_, params_.joint_stops,
+                         params_.platform.inertia_kg_m2, platform_.rotation(),
+                         platform_.angular_velocity());
+}
+
 double ModulePlant::FreeLength(int i) const {
   return home_free_m_[i] - params_.transmission.Wound(motors_[i].angle());
 }
@@ -142,9 +149,9 @@ void ModulePlant::Step() {
     moment = moment_dof;
   }
   for (int i = 0; i < m; ++i) {
-    motors_[i].Step(command_[i], params_.transmission.MotorLoad(t(i)), dt);
+    motors_[i].Step(applied_[i], params_.transmission.MotorLoad(t(i)), dt);
   }
-  platform_.Step(moment + ClampMoment(), dt);
+  platform_.Step(moment + ClampMoment() + StopMoment() + external_, dt);
   time_us_ += params_.step_us;
 }
 

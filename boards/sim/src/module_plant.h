@@ -15,6 +15,10 @@
 // free (the clamps "cannot ensure" the twist), and the elbow's hard stop at
 // alpha = 0 (it only pushes alpha up).
 //
+// The joint stops (joint_stop.h) at the geometry's joint limits, the drives'
+// current limit and torque saturation (drive.h), and an external moment on
+// the platform (the coupled arm's gravity, arm_plant.h; zero alone).
+//
 // One Step advances everything by the fixed step with semi-implicit Euler:
 // tensions from the state at the start of the step, then every velocity,
 // then every position. The tension sensors are sampled with those
@@ -30,7 +34,9 @@
 #include "cable.h"
 #include "cdra/core/module.h"
 #include "cdra/core/types.h"
+#include "drive.h"
 #include "encoder.h"
+#include "joint_stop.h"
 #include "motor.h"
 #include "platform.h"
 #include "tension_sensor.h"
@@ -40,6 +46,7 @@ namespace cdra::sim {
 
 struct PlantParams {
   MotorParams motor;
+  DriveParams drive;
   Transmission transmission;
   Encoder encoder;
   CableParams cable;
@@ -55,6 +62,7 @@ struct PlantParams {
   // alpha, or (phi, theta, sigma) at power-on (rad); empty: home.
   std::vector<double> start_joints;
   bool homing_clamps = false;
+  JointStopParams joint_stops;
 };
 
 // Default platform inertias and damping of the prototype's modules (no
@@ -74,9 +82,18 @@ class ModulePlant {
   }
 
   // The drive's torque command of cable i (N m at the motor), held until
-  // the next command.
-  void SetTorque(int cable, double torque_nm) { command_[cable] = torque_nm; }
+  // the next command; the motor produces DriveTorque of it (drive.h).
+  void SetTorque(int cable, double torque_nm) {
+    command_[cable] = torque_nm;
+    applied_[cable] = DriveTorque(params_.drive, torque_nm);
+  }
   double torque(int cable) const { return command_[cable]; }
+  double applied_torque(int cable) const { return applied_[cable]; }
+
+  // A moment on the platform besides the cables' (N m, base axes, about the
+  // joint centre), held until the next call: the coupled arm's gravity.
+  void SetExternalMoment(const Eigen::Vector3d& m) { external_ = m; }
+  const Eigen::Vector3d& external_moment() const { return external_; }
 
   void Step();
   uint64_t time_us() const { return time_us_; }
@@ -93,6 +110,8 @@ class ModulePlant {
   // The homing clamps' or hard stop's moment on the platform (N m), zero
   // without them.
   Eigen::Vector3d ClampMoment() const;
+  // The joint stops' moment (N m), zero within the limits.
+  Eigen::Vector3d StopMoment() const;
 
   Eigen::Matrix3d rotation() const { return platform_.rotation(); }
   // The true joint coordinates: alpha, or (phi, theta, sigma).
@@ -120,6 +139,8 @@ class ModulePlant {
   std::vector<TensionSensor> sensors_;
   std::vector<double> home_free_m_;  // free length at motor angle 0
   std::vector<double> command_;
+  std::vector<double> applied_;
+  Eigen::Vector3d external_ = Eigen::Vector3d::Zero();
   std::vector<double> tension_;
   std::vector<float> reading_;
   std::mt19937 rng_;

@@ -24,6 +24,48 @@ bool ParseDouble(const std::string& s, double* out) {
   return true;
 }
 
+// The options of the coupled arm and the plant's imperfections: true if
+// `arg` is one of them (then *ok says whether its value was good).
+bool ParsePlantOption(const std::string& arg, const std::string& value,
+                      Options* o, bool* ok, std::string* error) {
+  struct Number {
+    const char* name;
+    double* target;
+    double lo;  // smallest value allowed
+    bool open;  // lo itself excluded
+    const char* unit;
+  };
+  const Number numbers[] = {
+      {"--payload", &o->payload_kg, 0.0, false, "kg"},
+      {"--torque-limit", &o->torque_limit_nm, 0.0, true, "N m"},
+      {"--torque-constant", &o->torque_constant_nm_per_a, 0.0, true, "N m/A"},
+      {"--current-limit", &o->current_limit_a, 0.0, true, "A"},
+      {"--tension-gain", &o->tension_gain_n_per_v, 0.0, true, "N/V"},
+      {"--tension-offset", &o->tension_offset_v, -1e9, false, "V"},
+  };
+  *ok = true;
+  if (arg == "--control") {
+    o->control = value;
+    *ok = !value.empty();
+    if (!*ok) *error = "--control needs a path";
+    return true;
+  }
+  for (const Number& n : numbers) {
+    if (arg != n.name) continue;
+    double x = 0.0;
+    *ok = ParseDouble(value, &x) && (n.open ? x > n.lo : x >= n.lo);
+    if (*ok) {
+      *n.target = x;
+    } else {
+      *error = arg + " must be a number" +
+               (n.lo > -1e9 ? std::string(n.open ? " > 0" : " >= 0") : "") +
+               " (" + n.unit + "), not '" + value + "'";
+    }
+    return true;
+  }
+  return false;
+}
+
 bool ParseLong(const std::string& s, long lo, long hi, long* out) {
   char* end = nullptr;
   errno = 0;
@@ -33,7 +75,50 @@ bool ParseLong(const std::string& s, long lo, long hi, long* out) {
   return true;
 }
 
+// The checks and defaults of --arm.
+bool FinishArmOptions(const std::string& env_runtime_dir, Options* o,
+                      std::string* error) {
+  constexpr int kArmJoints = 7;
+  if (o->node_id != 0 || o->module_index >= 0) {
+    *error = "--arm runs nodes 1, 2 and 3: no --node-id or --module";
+    return false;
+  }
+  if (!o->start_pose.empty() && o->start_pose.size() != kArmJoints) {
+    *error =
+        "--start-pose of the arm takes 7 angles "
+        "(phi,theta,sigma,alpha,phi,theta,sigma), not " +
+        std::to_string(o->start_pose.size());
+    return false;
+  }
+  const std::string node = "{node}";
+  if (o->storage.empty())
+    o->storage = env_runtime_dir + "/node-" + node + ".nvm";
+  if (o->storage.find(node) == std::string::npos ||
+      (!o->state_file.empty() &&
+       o->state_file.find(node) == std::string::npos)) {
+    *error =
+        "with --arm, --storage and --state-file name one file per node: "
+        "put {node} in them (e.g. node-{node}.nvm)";
+    return false;
+  }
+  if (o->control.empty()) o->control = env_runtime_dir + "/arm.ctl";
+  if (o->channel.empty()) {
+    o->channel =
+        o->interface == BusInterface::kSocketCan ? "vcan0" : "239.74.163.2";
+  }
+  return true;
+}
+
 }  // namespace
+
+std::string ForNode(const std::string& pattern, int node_id) {
+  std::string out = pattern;
+  const std::string node = "{node}";
+  for (size_t at; (at = out.find(node)) != std::string::npos;) {
+    out.replace(at, node.size(), std::to_string(node_id));
+  }
+  return out;
+}
 
 const char* UsageText() {
   return R"(usage: cdra-sim --node-id N [options]
@@ -77,6 +162,26 @@ on a virtual CAN bus. See boards/sim/README.md.
   --quiet                no start and stop messages on stderr
   --help                 this text
 
+The coupled arm and the plant's imperfections:
+  --arm                  the three module controllers of the arm (nodes 1, 2,
+                         3) in this one process, each on its own bus socket,
+                         their plants coupled by gravity (no --node-id or
+                         --module; --storage and --state-file then name one
+                         file per node with {node} in them; --start-pose
+                         takes the 7 angles phi,theta,sigma,alpha,phi,theta,
+                         sigma)
+  --payload KG           the payload at the tool tip at start (default 0;
+                         --arm only; change it while running: cdra sim payload)
+  --control PATH         the runtime control socket (UNIX datagrams; default
+                         RUNTIME_DIR/arm.ctl with --arm, none otherwise)
+  --no-joint-stops       no joint stops at the joint limits
+  --torque-limit NM      the motors' peak torque (default 0.8 N m)
+  --torque-constant K    the motors' torque constant (default 0.08 N m/A)
+  --current-limit A      the amplifiers' current limit (default 10 A)
+  --tension-gain G       the tension sensors' true gain (default 25 N/V, the
+                         firmware's calibration)
+  --tension-offset U     the tension sensors' true offset (default 0 V)
+
 Signals: SIGTERM, SIGINT stop cleanly; SIGUSR1 presses the e-stop, SIGUSR2
 releases it.
 )";
@@ -105,7 +210,8 @@ bool ParseOptions(int argc, const char* const* argv,
       inline_value = true;
     }
     if (arg == "--help" || arg == "-h" || arg == "--realtime" ||
-        arg == "--fast" || arg == "--quiet" || arg == "--homing-clamps") {
+        arg == "--fast" || arg == "--quiet" || arg == "--homing-clamps" ||
+        arg == "--arm" || arg == "--no-joint-stops") {
       if (inline_value) {
         *error = arg + " takes no value";
         return false;
@@ -118,16 +224,28 @@ bool ParseOptions(int argc, const char* const* argv,
         o->quiet = true;
       } else if (arg == "--homing-clamps") {
         o->homing_clamps = true;
+      } else if (arg == "--arm") {
+        o->arm = true;
+      } else if (arg == "--no-joint-stops") {
+        o->joint_stops = false;
       } else {
         o->clock_scale = arg == "--fast" ? 0.0 : 1.0;
       }
       continue;
     }
     static const char* const kWithValue[] = {
-        "--node-id",    "--module",        "--interface", "--channel",
-        "--port",       "--truth",         "--clock",     "--clock-scale",
-        "--storage",    "--tension-noise", "--seed",      "--duration",
-        "--state-file", "--start-pose",    "--stall-at",  "--stall-ms"};
+        "--node-id",       "--module",
+        "--interface",     "--channel",
+        "--port",          "--truth",
+        "--clock",         "--clock-scale",
+        "--storage",       "--tension-noise",
+        "--seed",          "--duration",
+        "--state-file",    "--start-pose",
+        "--stall-at",      "--stall-ms",
+        "--payload",       "--control",
+        "--torque-limit",  "--torque-constant",
+        "--current-limit", "--tension-gain",
+        "--tension-offset"};
     bool known = false;
     for (const char* name : kWithValue) known = known || arg == name;
     if (!known) {
@@ -143,7 +261,9 @@ bool ParseOptions(int argc, const char* const* argv,
     }
     long n = 0;
     double x = 0.0;
-    if (arg == "--node-id") {
+    if (bool ok = true; ParsePlantOption(arg, value, o, &ok, error)) {
+      if (!ok) return false;
+    } else if (arg == "--node-id") {
       if (!ParseLong(value, 1, 127, &n)) {
         *error = "--node-id must be 1..127, not '" + value + "'";
         return false;
@@ -255,6 +375,11 @@ bool ParseOptions(int argc, const char* const* argv,
       }
       o->stall_ms = x;
     }
+  }
+  if (o->arm) return FinishArmOptions(env_runtime_dir, o, error);
+  if (o->payload_kg != 0.0) {
+    *error = "--payload needs --arm (a module alone has no tool tip)";
+    return false;
   }
   if (o->node_id == 0) {
     *error = "--node-id is required (see --help)";

@@ -7,6 +7,10 @@
 //            [--state-file FILE] [--start-pose ANGLES] [--homing-clamps]
 //            [--stall-at S] [--stall-ms MS]
 //            [--quiet] [--help]
+//   cdra-sim --arm [the same but --node-id, --module] [--payload KG]
+//            [--control PATH] [--no-joint-stops] [--torque-limit NM]
+//            [--torque-constant NM_PER_A] [--current-limit A]
+//            [--tension-gain N_PER_V] [--tension-offset V]
 #ifndef CDRA_BOARDS_SIM_OPTIONS_H_
 #define CDRA_BOARDS_SIM_OPTIONS_H_
 
@@ -38,7 +42,23 @@ struct Options {
   double stall_ms = 50.0;    // how long the firmware stalls then
   bool quiet = false;
   bool help = false;
+  // The coupled arm and the plant's imperfections (options.cc,
+  // ParsePlantOption). With --arm, storage and state_file hold "{node}".
+  bool arm = false;
+  double payload_kg = 0.0;
+  std::string
+      control;  // control socket; default RUNTIME_DIR/arm.ctl|node-N.ctl
+  bool joint_stops = true;
+  double torque_limit_nm = 0.8;
+  double torque_constant_nm_per_a = 0.08;
+  double current_limit_a = 10.0;
+  double tension_gain_n_per_v = 25.0;  // the sensors' true gain and offset
+  double tension_offset_v = 0.0;
 };
+
+// `pattern` (a --storage or --state-file of --arm) with "{node}" replaced by
+// the node id.
+std::string ForNode(const std::string& pattern, int node_id);
 
 // Parses argv; false with a message on a bad command line. With --help,
 // true and options->help set. `env_runtime_dir` is where --storage defaults

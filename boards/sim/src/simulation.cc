@@ -16,10 +16,12 @@ Simulation::Simulation(const core::ModuleGeometry<double>& truth_mm,
           app::AppConfig{node_id}) {}
 
 void Simulation::AdvanceTo(uint64_t t_us) {
-  while (plant_.time_us() + plant_.step_us() <= t_us) {
-    plant_.Step();
-    if (!Stalled()) app_.Step();
-  }
+  while (plant_.time_us() + plant_.step_us() <= t_us) Step();
+}
+
+void Simulation::Step() {
+  plant_.Step();
+  if (!Stalled()) app_.Step();
 }
 
 }  // namespace cdra::sim

@@ -33,6 +33,10 @@ class Simulation {
   // stops at the last step boundary not after it).
   void AdvanceTo(uint64_t t_us);
 
+  // One plant step, then one pass of the firmware's main loop (unless
+  // stalled): the lockstep of the coupled arm (arm_simulation.h).
+  void Step();
+
   // One pass of the firmware's main loop at the current virtual time, so
   // that frames just received are handled without waiting for a plant step.
   void PollFirmware() {
@@ -53,6 +57,7 @@ class Simulation {
     return now_us() >= stall_from_us_ && now_us() < stall_until_us_;
   }
   const ModulePlant& plant() const { return plant_; }
+  ModulePlant& plant() { return plant_; }
   const app::App& app() const { return app_; }
 
  private:

@@ -16,10 +16,24 @@ std::string List(int n, const std::function<double(int)>& value) {
   return out + "]";
 }
 
+std::string ArmJson(const ArmPlant& arm) {
+  const core::RigidTransform<double> t = arm.ToolPose();
+  char payload[64];
+  std::snprintf(payload, sizeof(payload), ", \"payload_kg\": %.9g",
+                arm.payload_kg());
+  std::string rows;
+  for (int r = 0; r < 3; ++r) {
+    rows += (r ? ", " : "") + List(3, [&](int c) { return t.R(r, c); });
+  }
+  return payload + std::string(", \"tool_pose\": {\"position_mm\": ") +
+         List(3, [&](int i) { return t.p(i); }) + ", \"rotation\": [" + rows +
+         "]}";
+}
+
 }  // namespace
 
 std::string StateJson(int node_id, const std::string& module,
-                      const ModulePlant& plant) {
+                      const ModulePlant& plant, const ArmPlant* arm) {
   const core::JointVector<double> q = plant.joints();
   const int m = plant.cables();
   char head[96];
@@ -36,7 +50,12 @@ std::string StateJson(int node_id, const std::string& module,
          ", \"tensions_n\": " +
          List(m, [&](int i) { return plant.tension(i); }) +
          ", \"torques_nm\": " +
-         List(m, [&](int i) { return plant.torque(i); }) + "}\n";
+         List(m, [&](int i) { return plant.torque(i); }) +
+         ", \"applied_torques_nm\": " +
+         List(m, [&](int i) { return plant.applied_torque(i); }) +
+         ", \"external_moment_nm\": " +
+         List(3, [&](int i) { return plant.external_moment()(i); }) +
+         (arm ? ArmJson(*arm) : std::string()) + "}\n";
 }
 
 bool WriteStateFile(const std::string& path, const std::string& json) {

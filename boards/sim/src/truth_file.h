@@ -11,6 +11,13 @@
 //                               platform point in its platform frame, both
 //                               relative to the joint centre; one line per
 //                               cable, in cable order)
+//   limits LO HI [LO HI LO HI] (rad, optional: the joint limits, where the
+//                               plant's joint stops are: alpha, or phi,
+//                               theta, sigma)
+//   mass KG CX CY CZ           (optional: the link's mass and centre of
+//                               mass, mm in the platform frame)
+//   gravity GX GY GZ           (optional, anywhere: m/s^2 in {O})
+// Format 2 added the last three records; format 1 files are still read.
 // boards/sim/arm_to_truth.py writes one from an arm file (docs: the loader
 // arm/arm_file.py).
 #ifndef CDRA_BOARDS_SIM_TRUTH_FILE_H_
@@ -19,18 +26,29 @@
 #include <string>
 
 #include "cdra/core/module.h"
+#include "mass_properties.h"
 
 namespace cdra::sim {
 
-inline constexpr const char* kTruthFormat = "cdra-sim-truth/1";
+inline constexpr const char* kTruthFormat = "cdra-sim-truth/2";
+inline constexpr const char* kTruthFormat1 = "cdra-sim-truth/1";
 
 // Reads the section `module` of the truth file text; false with a message
-// naming the line if the text is malformed or has no such module.
+// naming the line if the text is malformed or has no such module. Without a
+// limits record the geometry keeps the limits it had on entry (the nominal
+// arm's, from the caller).
 bool ParseTruth(const std::string& text, const std::string& module,
                 core::ModuleGeometry<double>* geometry, std::string* error);
 
+// The masses and the gravity of the file, each over what `masses` held on
+// entry (the nominal arm's) where the file gives one.
+bool ParseTruthMasses(const std::string& text, MassProperties* masses,
+                      std::string* error);
+
 bool ReadTruthFile(const std::string& path, const std::string& module,
                    core::ModuleGeometry<double>* geometry, std::string* error);
+bool ReadTruthMasses(const std::string& path, MassProperties* masses,
+                     std::string* error);
 
 }  // namespace cdra::sim
 

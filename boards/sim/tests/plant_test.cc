@@ -398,6 +398,7 @@ TEST_P(ModulePlantTest, TheHomingClampsHoldTheTiltButNotTheTwist) {
   const auto run = [&](bool clamps, const Eigen::Vector3d& w) {
     PlantParams p;
     p.homing_clamps = clamps;
+    p.joint_stops.enabled = false;  // the clamps alone (arm_plant_test.cc)
     ModulePlant plant(g, p);
     for (int i = 0; i < plant.cables(); ++i) {
       plant.motor(i).set_state(-0.020 / p.transmission.Wound(1.0), 0.0);

@@ -37,8 +37,8 @@ TEST(TruthFileTest, ErrorsNameTheLine) {
   std::string error;
   EXPECT_FALSE(ParseTruth(kElbowOnly, "wrist", &g, &error));
   EXPECT_EQ(error, "truth file: no module wrist");
-  EXPECT_FALSE(ParseTruth("format cdra-sim-truth/2\n", "elbow", &g, &error));
-  EXPECT_EQ(error, "truth file line 1: expected 'format cdra-sim-truth/1'");
+  EXPECT_FALSE(ParseTruth("format cdra-sim-truth/3\n", "elbow", &g, &error));
+  EXPECT_EQ(error, "truth file line 1: expected 'format cdra-sim-truth/2'");
   EXPECT_FALSE(ParseTruth(std::string(kElbowOnly) + "cable 1 2 3 4 5\n",
                           "elbow", &g, &error));
   EXPECT_EQ(error,

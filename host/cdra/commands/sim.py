@@ -1,4 +1,4 @@
-"""`cdra sim up|down|status`: the simulated arm, three cdra-sim processes (boards/sim)."""
+"""`cdra sim up|down|status|payload`: the simulated arm, cdra-sim processes (boards/sim)."""
 
 from __future__ import annotations
 
@@ -10,9 +10,19 @@ from cdra import sim
 from cdra.commands.common import add_command, json_option, positive, show, write_json
 
 
+def _mass(text: str) -> float:
+    try:
+        kg = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a mass in kg, got {text!r}") from None
+    if not 0 <= kg <= 100:
+        raise argparse.ArgumentTypeError(f"expected a mass of 0 to 100 kg, got {text!r}")
+    return kg
+
+
 def register(sub: Any) -> None:
     p = add_command(sub, "sim", "the simulated arm: three cdra-sim processes (boards/sim)", _sim, bus=False)
-    ssub = p.add_subparsers(dest="sim_command", required=True, metavar="{up,down,status}")
+    ssub = p.add_subparsers(dest="sim_command", required=True, metavar="{up,down,status,payload}")
     s_up = ssub.add_parser("up", help="start the three module controllers of the default arm")
     s_up.add_argument(
         "--interface", choices=list(sim.SIM_INTERFACES), help="default: socketcan where the kernel has it"
@@ -31,8 +41,18 @@ def register(sub: Any) -> None:
         help="the homing clamps on the shoulder and wrist, the elbow's hard stop (for cdra home: docs/homing.md)",
     )
     s_up.add_argument("--timeout", type=positive, default=10.0, metavar="S", help="boot timeout (10 s)")
+    s_up.add_argument(
+        "--arm",
+        action="store_true",
+        help="the coupled arm: the three in one process, their plants loaded by gravity and the payload",
+    )
+    s_up.add_argument("--payload", type=_mass, default=0.0, metavar="KG", help="with --arm: the payload at start (0)")
     ssub.add_parser("down", help="stop them")
     ssub.add_parser("status", help="are they running, on which bus")
+    s_pay = ssub.add_parser(
+        "payload", help="set the coupled arm's payload at the tool tip while it runs (cdra sim up --arm)"
+    )
+    s_pay.add_argument("kg", type=_mass, metavar="KG", help="the mass at the tool tip, kg (0 to 100)")
     for q in ssub.choices.values():
         q.add_argument("--runtime-dir", metavar="DIR", help="pid files, logs, storage (default $CDRA_SIM_DIR, ...)")
         json_option(q)
@@ -44,6 +64,8 @@ def _sim(args: argparse.Namespace, stdout: TextIO) -> int:
         return _up(args, folder, stdout)
     if args.sim_command == "down":
         return _down(args, folder, stdout)
+    if args.sim_command == "payload":
+        return _payload(args, folder, stdout)
     return _status(args, folder, stdout)
 
 
@@ -59,13 +81,16 @@ def _up(args: argparse.Namespace, folder: Path | None, stdout: TextIO) -> int:
         state_files=args.state_files,
         homing_clamps=args.homing_clamps,
         timeout=args.timeout,
+        arm=args.arm,
+        payload_kg=args.payload,
     )
     if args.json:
         write_json(stdout, state.to_json())
         return 0
+    coupled = ", coupled (one process)" if args.arm else ""
     show(
         stdout,
-        f"simulated arm up on {state.interface} {state.channel}, clock {state.clock}, in {state.runtime_dir}",
+        f"simulated arm up on {state.interface} {state.channel}, clock {state.clock}{coupled}, in {state.runtime_dir}",
         *(f"node {n.node} ({n.module}): pid {n.pid}, log {n.log}" for n in state.nodes),
     )
     return 0
@@ -80,6 +105,15 @@ def _down(args: argparse.Namespace, folder: Path | None, stdout: TextIO) -> int:
         return 0
     lines = [f"node {n.node} ({n.module}): stopped; {sim.last_log_line(n)}" for n in stopped]
     show(stdout, *(lines or ["not running"]))
+    return 0
+
+
+def _payload(args: argparse.Namespace, folder: Path | None, stdout: TextIO) -> int:
+    kg = sim.set_payload(args.kg, folder)
+    if args.json:
+        write_json(stdout, {"payload_kg": kg})
+        return 0
+    show(stdout, f"payload at the tool tip: {kg:g} kg")
     return 0
 
 
