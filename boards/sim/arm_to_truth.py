@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Writes a cdra-sim truth file (boards/sim/README.md) from an arm file.
 
-The truth file gives the simulated plant its TRUE geometry (`cdra-sim --truth FILE`), while the
-firmware keeps its nominal parameters. Usage:
+The truth file gives the simulated plant its TRUE geometry, joint limits (where its joint stops
+are), link masses and gravity (`cdra-sim --truth FILE`), while the firmware keeps its nominal
+parameters. Usage:
 
     arm_to_truth.py [ARM_FILE] [-o OUT]
 
@@ -19,16 +20,25 @@ from pathlib import Path
 
 from cdra_arm import arm_file
 
-FORMAT = "cdra-sim-truth/1"
+FORMAT = "cdra-sim-truth/2"
+
+
+def _numbers(values) -> str:
+    return " ".join(repr(float(x)) for x in values)
 
 
 def truth_text(arm) -> str:
-    """The truth file of an ArmSpec (points in mm relative to each module's joint centre)."""
+    """The truth file of an ArmSpec (points in mm relative to each module's joint centre, limits in
+    rad, masses in kg with their centres of mass in mm in the platform frame, gravity in m/s^2)."""
     lines = [f"# cdra-sim truth file from {arm.source or arm.name}", f"format {FORMAT}"]
+    lines.append(f"gravity {_numbers(arm.gravity)}")
     for name, m in arm.modules.items():
         lines += [f"module {name}", f"joint {m.joint}"]
+        limits = [x for k in range(m.dof) for x in (m.lower[k], m.upper[k])]
+        lines.append(f"limits {_numbers(limits)}")
+        lines.append(f"mass {_numbers((m.mass.kg, *m.mass.com))}")
         for b, p in zip(m.base, m.platform, strict=True):
-            lines.append("cable " + " ".join(repr(float(x)) for x in (*b, *p)))
+            lines.append(f"cable {_numbers((*b, *p))}")
     return "\n".join(lines) + "\n"
 
 

@@ -17,16 +17,15 @@ ArmFrames ComputeArmFrames(const core::ArmGeometry<double>& arm_mm,
 }
 
 ModuleMoments GravityMoments(const core::ArmGeometry<double>& arm_mm,
-                             const MassProperties& masses, double payload_kg,
-                             const ModuleRotations& r) {
+                             double payload_kg, const ModuleRotations& r) {
   constexpr double kMetresPerMm = 1e-3;
   const ArmFrames f = ComputeArmFrames(arm_mm, r);
-  const Eigen::Vector3d& g = masses.gravity_m_s2;
+  const Eigen::Vector3d& g = arm_mm.gravity;
   // Weights (N) and where they act (mm, {O}): the links, then the payload.
   std::array<Eigen::Vector3d, core::kModuleCount + 1> at, weight;
   for (int j = 0; j < core::kModuleCount; ++j) {
-    at[j] = f.platform[j] * masses.link[j].com_mm;
-    weight[j] = masses.link[j].kg * g;
+    at[j] = f.platform[j] * arm_mm.link[j].com;
+    weight[j] = arm_mm.link[j].kg * g;
   }
   at[core::kModuleCount] = f.tool.p;
   weight[core::kModuleCount] = payload_kg * g;

@@ -10,7 +10,10 @@
 //   M_k = B_k.R^T sum_{j >= k} (c_j - o_k) x m_j g   (+ the payload's term)
 // with o_k its joint centre: the statics of the chain beyond the joint, the
 // distal links in equilibrium (quasi-static: their inertia is not felt
-// upstream, boards/sim/README.md).
+// upstream, boards/sim/README.md). The masses, centres of mass and gravity
+// are the arm's (core::ArmGeometry::link, ::gravity: the arm file's, or a
+// truth file's); the payload is a point mass at the tool tip, the origin of
+// the tool frame {F}.
 #ifndef CDRA_BOARDS_SIM_ARM_GRAVITY_H_
 #define CDRA_BOARDS_SIM_ARM_GRAVITY_H_
 
@@ -18,7 +21,6 @@
 #include <array>
 
 #include "cdra/core/arm_geometry.h"
-#include "mass_properties.h"
 
 namespace cdra::sim {
 
@@ -38,8 +40,7 @@ ArmFrames ComputeArmFrames(const core::ArmGeometry<double>& arm_mm,
 // The gravity moment on each module's platform (N m, in that module's base
 // axes, about its joint centre).
 ModuleMoments GravityMoments(const core::ArmGeometry<double>& arm_mm,
-                             const MassProperties& masses, double payload_kg,
-                             const ModuleRotations& r);
+                             double payload_kg, const ModuleRotations& r);
 
 }  // namespace cdra::sim
 

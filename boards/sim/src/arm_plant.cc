@@ -3,9 +3,8 @@
 namespace cdra::sim {
 
 ArmPlant::ArmPlant(const core::ArmGeometry<double>& arm_mm,
-                   const MassProperties& masses,
                    const std::array<ModulePlant*, core::kModuleCount>& plants)
-    : arm_mm_(arm_mm), masses_(masses), plants_(plants) {}
+    : arm_mm_(arm_mm), plants_(plants) {}
 
 ModuleRotations ArmPlant::rotations() const {
   ModuleRotations r;
@@ -14,8 +13,7 @@ ModuleRotations ArmPlant::rotations() const {
 }
 
 void ArmPlant::ApplyGravity() {
-  const ModuleMoments m =
-      GravityMoments(arm_mm_, masses_, payload_kg_, rotations());
+  const ModuleMoments m = GravityMoments(arm_mm_, payload_kg_, rotations());
   for (int k = 0; k < core::kModuleCount; ++k) {
     plants_[k]->SetExternalMoment(m[k]);
   }

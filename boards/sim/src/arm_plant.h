@@ -17,23 +17,22 @@
 
 #include "arm_gravity.h"
 #include "cdra/core/arm_geometry.h"
-#include "mass_properties.h"
 #include "module_plant.h"
 
 namespace cdra::sim {
 
 class ArmPlant {
  public:
-  // `arm_mm`: the mounts and the tool of the chain (3.35); `plants` in
-  // core::ModuleIndex order, outliving this.
+  // `arm_mm`: the mounts and the tool of the chain (3.35), the links'
+  // masses and the gravity (its module geometries are the plants'); `plants`
+  // in core::ModuleIndex order, outliving this.
   ArmPlant(const core::ArmGeometry<double>& arm_mm,
-           const MassProperties& masses,
            const std::array<ModulePlant*, core::kModuleCount>& plants);
 
   // A point mass at the tool tip (kg, >= 0), felt from the next step on.
   void set_payload_kg(double kg) { payload_kg_ = kg; }
   double payload_kg() const { return payload_kg_; }
-  const MassProperties& masses() const { return masses_; }
+  const core::ArmGeometry<double>& arm() const { return arm_mm_; }
 
   // Sets every plant's external moment to its gravity moment now.
   void ApplyGravity();
@@ -44,7 +43,6 @@ class ArmPlant {
 
  private:
   core::ArmGeometry<double> arm_mm_;
-  MassProperties masses_;
   std::array<ModulePlant*, core::kModuleCount> plants_;
   double payload_kg_ = 0.0;
 };

@@ -3,7 +3,7 @@
 namespace cdra::sim {
 
 ArmSimulation::ArmSimulation(
-    const core::ArmGeometry<double>& arm_mm, const MassProperties& masses,
+    const core::ArmGeometry<double>& arm_mm,
     const std::array<ArmModuleSetup, core::kModuleCount>& modules,
     const hal::EStop& estop) {
   std::array<ModulePlant*, core::kModuleCount> plants;
@@ -13,7 +13,7 @@ ArmSimulation::ArmSimulation(
                                                *m.can, *m.storage, estop);
     plants[k] = &modules_[k]->plant();
   }
-  plant_ = std::make_unique<ArmPlant>(arm_mm, masses, plants);
+  plant_ = std::make_unique<ArmPlant>(arm_mm, plants);
   plant_->ApplyGravity();
 }
 

@@ -15,7 +15,6 @@
 #include "arm_plant.h"
 #include "cdra/core/arm_geometry.h"
 #include "cdra/hal/hal.h"
-#include "mass_properties.h"
 #include "simulation.h"
 
 namespace cdra::sim {
@@ -32,8 +31,8 @@ struct ArmModuleSetup {
 
 class ArmSimulation {
  public:
+  // `arm_mm`: the chain's mounts and tool, the links' masses, the gravity.
   ArmSimulation(const core::ArmGeometry<double>& arm_mm,
-                const MassProperties& masses,
                 const std::array<ArmModuleSetup, core::kModuleCount>& modules,
                 const hal::EStop& estop);
 

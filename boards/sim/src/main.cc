@@ -25,7 +25,6 @@
 #include "control_verbs.h"
 #include "estop.h"
 #include "file_storage.h"
-#include "mass_properties.h"
 #include "module_plant.h"
 #include "options.h"
 #include "pacer.h"
@@ -246,9 +245,11 @@ int RunArm(const Options& o) {
   std::array<FileStorage, kModules> storage;
   std::array<std::unique_ptr<BusPort>, kModules> ports;
   std::array<ArmModuleSetup, kModules> setup;
-  MassProperties masses = NominalMasses();
+  // The chain's mounts and tool are the nominal arm's; the links' masses and
+  // the gravity the truth file's where it gives them.
+  core::ArmGeometry<double> chain = generated::PrototypeArm<double>();
   ControlChannel control;
-  bool ok = o.truth.empty() || ReadTruthMasses(o.truth, &masses, &error);
+  bool ok = o.truth.empty() || ReadTruthMasses(o.truth, &chain, &error);
   for (int k = 0; ok && k < kModules; ++k) {
     ArmModuleSetup& m = setup[k];
     m.node_id = static_cast<uint8_t>(generated::kRoster[k].node_id);
@@ -268,7 +269,7 @@ int RunArm(const Options& o) {
   InstallStopHandlers();
   SignalEStop::InstallHandlers();
   SignalEStop estop;
-  ArmSimulation arm(generated::PrototypeArm<double>(), masses, setup, estop);
+  ArmSimulation arm(chain, setup, estop);
   arm.plant().set_payload_kg(o.payload_kg);
   for (int k = 0; o.stall_at_s >= 0.0 && k < kModules; ++k) {
     arm.module(k).StallAt(static_cast<uint64_t>(o.stall_at_s * 1e6),

@@ -20,7 +20,7 @@ struct Section {
   std::string joint;
   std::vector<core::Vec3<double>> base, platform;
   std::vector<double> limits;  // LO HI pairs
-  std::optional<LinkMass> mass;
+  std::optional<core::LinkMass<double>> mass;
 };
 
 struct Truth {
@@ -79,8 +79,8 @@ bool ParseModuleRecord(const std::string& key, std::istringstream& in,
       }
     }
   } else if (key == "mass") {
-    LinkMass m;
-    if (!ReadNumbers(in, 1, &m.kg) || m.kg < 0.0 || !ReadVec3(in, &m.com_mm)) {
+    core::LinkMass<double> m;
+    if (!ReadNumbers(in, 1, &m.kg) || m.kg < 0.0 || !ReadVec3(in, &m.com)) {
       return Fail(number, "expected 'mass KG CX CY CZ' (kg >= 0, mm)", error);
     }
     s->mass = m;
@@ -205,13 +205,13 @@ bool ParseTruth(const std::string& text, const std::string& module,
   return true;
 }
 
-bool ParseTruthMasses(const std::string& text, MassProperties* masses,
+bool ParseTruthMasses(const std::string& text, core::ArmGeometry<double>* arm,
                       std::string* error) {
   Truth truth;
   if (!Parse(text, &truth, error)) return false;
-  if (truth.gravity) masses->gravity_m_s2 = *truth.gravity;
+  if (truth.gravity) arm->gravity = *truth.gravity;
   for (const auto& [name, s] : truth.modules) {
-    if (s.mass) masses->link[ModuleIndexByName(name)] = *s.mass;
+    if (s.mass) arm->link[ModuleIndexByName(name)] = *s.mass;
   }
   return true;
 }
@@ -227,11 +227,11 @@ bool ReadTruthFile(const std::string& path, const std::string& module,
   return true;
 }
 
-bool ReadTruthMasses(const std::string& path, MassProperties* masses,
+bool ReadTruthMasses(const std::string& path, core::ArmGeometry<double>* arm,
                      std::string* error) {
   std::string text;
   if (!ReadText(path, &text, error)) return false;
-  if (!ParseTruthMasses(text, masses, error)) {
+  if (!ParseTruthMasses(text, arm, error)) {
     *error = path + ": " + *error;
     return false;
   }

@@ -25,8 +25,8 @@
 
 #include <string>
 
+#include "cdra/core/arm_geometry.h"
 #include "cdra/core/module.h"
-#include "mass_properties.h"
 
 namespace cdra::sim {
 
@@ -40,14 +40,14 @@ inline constexpr const char* kTruthFormat1 = "cdra-sim-truth/1";
 bool ParseTruth(const std::string& text, const std::string& module,
                 core::ModuleGeometry<double>* geometry, std::string* error);
 
-// The masses and the gravity of the file, each over what `masses` held on
-// entry (the nominal arm's) where the file gives one.
-bool ParseTruthMasses(const std::string& text, MassProperties* masses,
+// The links' masses and the gravity of the file, each over what `arm` held
+// on entry (the nominal arm's) where the file gives one.
+bool ParseTruthMasses(const std::string& text, core::ArmGeometry<double>* arm,
                       std::string* error);
 
 bool ReadTruthFile(const std::string& path, const std::string& module,
                    core::ModuleGeometry<double>* geometry, std::string* error);
-bool ReadTruthMasses(const std::string& path, MassProperties* masses,
+bool ReadTruthMasses(const std::string& path, core::ArmGeometry<double>* arm,
                      std::string* error);
 
 }  // namespace cdra::sim

@@ -30,14 +30,14 @@ Eigen::Matrix3d Rz(double a) {
   return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
-// Known masses on the links' axes (the thesis prototype's links are along z
-// at home, §3.4), gravity along -z of {O}.
-MassProperties AxialMasses() {
-  MassProperties m;
+// The prototype's chain with known masses on the links' axes (the links are
+// along z at home, §3.4), gravity along -z of {O}.
+core::ArmGeometry<double> AxialMasses() {
+  core::ArmGeometry<double> m = kArm;
   m.link[core::kShoulder] = {0.5, Eigen::Vector3d(0, 0, 150)};
   m.link[core::kElbow] = {0.4, Eigen::Vector3d(0, 0, 100)};
   m.link[core::kWrist] = {0.2, Eigen::Vector3d(0, 0, 40)};
-  m.gravity_m_s2 = Eigen::Vector3d(0, 0, -9.81);
+  m.gravity = Eigen::Vector3d(0, 0, -9.81);
   return m;
 }
 
@@ -67,7 +67,7 @@ TEST(ArmGravityTest, TheFramesComposeToTheCoresToolPose) {
 // summed angles, the joints 300 mm (S to E), 200 mm (E to W) and 75 mm (W to
 // the tool tip) apart.
 TEST(ArmGravityTest, PlanarPosesGiveTheMomentOfTheWeightsBeyondEachJoint) {
-  const MassProperties m = AxialMasses();
+  const core::ArmGeometry<double> m = AxialMasses();
   const double g = 9.81, payload = 2.0;
   const double poses[][3] = {
       {0.4, 0.6, 0.3}, {0.0, 1.2, -0.5}, {1.0, 0.0, 0.0}};
@@ -87,7 +87,7 @@ TEST(ArmGravityTest, PlanarPosesGiveTheMomentOfTheWeightsBeyondEachJoint) {
              m_h * (e_from_s + w_from_e + hand_w) +
              payload * (e_from_s + w_from_e + tool_w));
     const ModuleMoments got =
-        GravityMoments(kArm, m, payload, {Ry(p[0]), Ry(p[1]), Ry(p[2])});
+        GravityMoments(m, payload, {Ry(p[0]), Ry(p[1]), Ry(p[2])});
     // Each in its own base axes: about its y, which stays y in this plane.
     const double want[] = {shoulder, elbow, wrist};
     for (int k = 0; k < core::kModuleCount; ++k) {
@@ -103,12 +103,12 @@ TEST(ArmGravityTest, PlanarPosesGiveTheMomentOfTheWeightsBeyondEachJoint) {
 // shoulder feels the same moment about the turned axis Rz(0.7) y; the twist
 // itself costs nothing (every centre of mass on the z axis).
 TEST(ArmGravityTest, ATwistedShoulderTurnsTheMomentWithIt) {
-  const MassProperties m = AxialMasses();
+  const core::ArmGeometry<double> m = AxialMasses();
   const double twist = 0.7, alpha = 0.5, payload = 1.0;
   const ModuleMoments planar =
-      GravityMoments(kArm, m, payload, {Ry(0), Ry(alpha), Ry(0)});
+      GravityMoments(m, payload, {Ry(0), Ry(alpha), Ry(0)});
   const ModuleMoments twisted =
-      GravityMoments(kArm, m, payload, {Rz(twist), Ry(alpha), Ry(0)});
+      GravityMoments(m, payload, {Rz(twist), Ry(alpha), Ry(0)});
   EXPECT_LT((twisted[core::kElbow] - planar[core::kElbow]).norm(), 1e-12);
   const Eigen::Vector3d turned = Rz(twist) * planar[core::kShoulder];
   EXPECT_LT((twisted[core::kShoulder] - turned).norm(), 1e-12);
@@ -121,18 +121,18 @@ TEST(ArmGravityTest, ATwistedShoulderTurnsTheMomentWithIt) {
 }
 
 TEST(ArmGravityTest, ThePayloadAddsLinearly) {
-  const MassProperties m = AxialMasses();
+  const core::ArmGeometry<double> m = AxialMasses();
   const ModuleRotations r = {Ry(0.3) * Rz(0.2), Ry(0.8), Rz(-0.4) * Ry(0.5)};
-  const ModuleMoments none = GravityMoments(kArm, m, 0.0, r);
-  const ModuleMoments one = GravityMoments(kArm, m, 1.0, r);
-  const ModuleMoments five = GravityMoments(kArm, m, 5.0, r);
-  const ArmFrames f = ComputeArmFrames(kArm, r);
+  const ModuleMoments none = GravityMoments(m, 0.0, r);
+  const ModuleMoments one = GravityMoments(m, 1.0, r);
+  const ModuleMoments five = GravityMoments(m, 5.0, r);
+  const ArmFrames f = ComputeArmFrames(m, r);
   for (int k = 0; k < core::kModuleCount; ++k) {
     EXPECT_LT(((five[k] - none[k]) - 5.0 * (one[k] - none[k])).norm(), 1e-12);
     // One kg at the tool tip: (p_tool - o_k) x m g, in base axes.
     const Eigen::Vector3d lever = 1e-3 * (f.tool.p - f.base[k].p);
     const Eigen::Vector3d want =
-        f.base[k].R.transpose() * lever.cross(m.gravity_m_s2);
+        f.base[k].R.transpose() * lever.cross(m.gravity);
     EXPECT_LT(((one[k] - none[k]) - want).norm(), 1e-12);
   }
 }
@@ -141,7 +141,7 @@ TEST(ArmGravityTest, ThePayloadAddsLinearly) {
 // tension), drives off: in the first step only gravity acts, so each
 // platform's angular velocity after it is dt I^-1 M (damping implicit).
 TEST(ArmPlantTest, AStillPlatformAcceleratesByItsGravityMoment) {
-  const MassProperties m = AxialMasses();
+  const core::ArmGeometry<double> m = AxialMasses();
   const std::vector<double> start[] = {{0.0, 0.4, 0.0}, {0.6}, {0.0, 0.3, 0.0}};
   std::vector<ModulePlant> plants;
   plants.reserve(core::kModuleCount);
@@ -151,10 +151,10 @@ TEST(ArmPlantTest, AStillPlatformAcceleratesByItsGravityMoment) {
     p.start_joints = start[k];
     plants.emplace_back(kArm.module[k], p);
   }
-  ArmPlant arm(kArm, m, {&plants[0], &plants[1], &plants[2]});
+  ArmPlant arm(m, {&plants[0], &plants[1], &plants[2]});
   arm.set_payload_kg(3.0);
   arm.ApplyGravity();
-  const ModuleMoments want = GravityMoments(kArm, m, 3.0, arm.rotations());
+  const ModuleMoments want = GravityMoments(m, 3.0, arm.rotations());
   for (auto& p : plants) p.Step();
   const double dt = 1e-4;
   for (int k = 0; k < core::kModuleCount; ++k) {
