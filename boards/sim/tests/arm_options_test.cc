@@ -20,9 +20,9 @@ bool Parse(std::vector<const char*> args, Options* o, std::string* error) {
 TEST(ArmOptionsTest, TheArmNamesOneFilePerNode) {
   Options o;
   std::string error;
-  ASSERT_TRUE(Parse({"--arm", "--payload", "2.5", "--state-file",
-                     "/s/node-{node}.json"},
-                    &o, &error))
+  ASSERT_TRUE(Parse(
+      {"--arm", "--payload", "2.5", "--state-file", "/s/node-{node}.json"}, &o,
+      &error))
       << error;
   EXPECT_TRUE(o.arm);
   EXPECT_EQ(o.payload_kg, 2.5);
@@ -37,11 +37,11 @@ TEST(ArmOptionsTest, TheArmNamesOneFilePerNode) {
 TEST(ArmOptionsTest, ReadsThePlantsImperfections) {
   Options o;
   std::string error;
-  ASSERT_TRUE(Parse({"--node-id", "2", "--no-joint-stops", "--torque-limit",
-                     "0.3", "--torque-constant", "0.05", "--current-limit=4",
-                     "--tension-gain", "26.5", "--tension-offset", "-0.02",
-                     "--control", "/c/n.ctl"},
-                    &o, &error))
+  ASSERT_TRUE(
+      Parse({"--node-id", "2", "--no-joint-stops", "--torque-limit", "0.3",
+             "--torque-constant", "0.05", "--current-limit=4", "--tension-gain",
+             "26.5", "--tension-offset", "-0.02", "--control", "/c/n.ctl"},
+            &o, &error))
       << error;
   EXPECT_FALSE(o.joint_stops);
   EXPECT_EQ(o.torque_limit_nm, 0.3);

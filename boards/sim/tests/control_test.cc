@@ -37,7 +37,8 @@ TEST(ControlTest, ThePayloadVerbSetsTheArmsPayload) {
   ArmPlant plant(arm, {&plants[0], &plants[1], &plants[2]});
   ControlCommands commands;
   AddArmCommands(&commands, &plant);
-  AddStatusCommand(&commands, [] { return uint64_t{1500000}; }, &plant);
+  AddStatusCommand(
+      &commands, [] { return uint64_t{1500000}; }, &plant);
   EXPECT_EQ(commands.Handle("payload 2.5"),
             "{\"ok\": true, \"payload_kg\": 2.5}");
   EXPECT_EQ(plant.payload_kg(), 2.5);
@@ -71,7 +72,8 @@ TEST(ControlTest, ADatagramGetsItsReplyAtTheSendersAddress) {
   const std::string client_path = dir + "cdra_control_test.client";
   unlink(client_path.c_str());
   const sockaddr_un me = Address(client_path);
-  ASSERT_EQ(bind(client, reinterpret_cast<const sockaddr*>(&me), sizeof(me)), 0);
+  ASSERT_EQ(bind(client, reinterpret_cast<const sockaddr*>(&me), sizeof(me)),
+            0);
   const sockaddr_un to = Address(path);
   const std::string command = "echo me";
   ASSERT_EQ(sendto(client, command.data(), command.size(), 0,
