@@ -126,7 +126,7 @@ def up(
     if truth is not None and not Path(truth).is_file():
         raise SimError(f"truth file {truth} does not exist")
     if payload_kg and not arm:
-        raise SimError("a payload needs the coupled arm (--arm): a module alone has no tool tip")
+        raise SimError("a payload needs the coupled arm (--coupled): a module alone has no tool tip")
     exe = find_executable()
     clock, clock_name = _clock_args(clock_scale)
     folder.mkdir(parents=True, exist_ok=True)
@@ -280,7 +280,7 @@ def control(command: str, folder: Path | None = None, timeout: float = 2.0) -> d
     folder = folder or runtime_dir()
     path = folder / CONTROL_NAME
     if not path.exists():
-        raise SimError(f"no coupled arm runs in {folder} (no control socket {path.name}): cdra sim up --arm")
+        raise SimError(f"no coupled arm runs in {folder} (no control socket {path.name}): cdra sim up --coupled")
     sock, where = _client_socket()
     try:
         sock.settimeout(timeout)

@@ -42,15 +42,17 @@ def register(sub: Any) -> None:
     )
     s_up.add_argument("--timeout", type=positive, default=10.0, metavar="S", help="boot timeout (10 s)")
     s_up.add_argument(
-        "--arm",
+        "--coupled",
         action="store_true",
         help="the coupled arm: the three in one process, their plants loaded by gravity and the payload",
     )
-    s_up.add_argument("--payload", type=_mass, default=0.0, metavar="KG", help="with --arm: the payload at start (0)")
+    s_up.add_argument(
+        "--payload", type=_mass, default=0.0, metavar="KG", help="with --coupled: the payload at start (0)"
+    )
     ssub.add_parser("down", help="stop them")
     ssub.add_parser("status", help="are they running, on which bus")
     s_pay = ssub.add_parser(
-        "payload", help="set the coupled arm's payload at the tool tip while it runs (cdra sim up --arm)"
+        "payload", help="set the coupled arm's payload at the tool tip while it runs (cdra sim up --coupled)"
     )
     s_pay.add_argument("kg", type=_mass, metavar="KG", help="the mass at the tool tip, kg (0 to 100)")
     for q in ssub.choices.values():
@@ -81,13 +83,13 @@ def _up(args: argparse.Namespace, folder: Path | None, stdout: TextIO) -> int:
         state_files=args.state_files,
         homing_clamps=args.homing_clamps,
         timeout=args.timeout,
-        arm=args.arm,
+        arm=args.coupled,
         payload_kg=args.payload,
     )
     if args.json:
         write_json(stdout, state.to_json())
         return 0
-    coupled = ", coupled (one process)" if args.arm else ""
+    coupled = ", coupled (one process)" if args.coupled else ""
     show(
         stdout,
         f"simulated arm up on {state.interface} {state.channel}, clock {state.clock}{coupled}, in {state.runtime_dir}",
