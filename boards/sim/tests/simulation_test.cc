@@ -44,8 +44,11 @@ class Bench {
               storage) {}
   Bench(int module, const core::ModuleGeometry<double>& truth,
         FakeStorage* storage)
+      : Bench(module, truth, Params(module), storage) {}
+  Bench(int module, const core::ModuleGeometry<double>& truth,
+        const PlantParams& params, FakeStorage* storage)
       : node_(static_cast<uint8_t>(module + 1)),
-        sim_(truth, Params(module), node_, port_, *storage, estop_) {}
+        sim_(truth, params, node_, port_, *storage, estop_) {}
 
   static PlantParams Params(int module) {
     PlantParams p;
@@ -312,6 +315,40 @@ TEST(SimulationTest, ThePlantFollowsItsTrueGeometryNotTheFirmwares) {
   EXPECT_GT(std::abs(actual_off - 0.6), 3 * std::abs(actual - 0.6) + 0.005)
       << "true " << actual << " with the nominal geometry, " << actual_off
       << " with the true one";
+}
+
+// Tension sensors whose true gain and offset are not the firmware's
+// calibration (25 N/V, 0 V: 0x2040, 0x2041): the firmware reads
+// T_fw = 25 (T / gain + offset), from zero tension with the drives off to the
+// pre-tensioned cables once enabled.
+TEST(SimulationTest, SensorGainAndOffsetErrorsReachTheFirmwaresReading) {
+  constexpr double kGain = 27.5, kOffset = -0.04;  // 10 % gain, -1 N offset
+  PlantParams params = Bench::Params(core::kElbow);
+  TensionSensorParams sensor;
+  sensor.gain_n_per_v = kGain;
+  sensor.offset_v = kOffset;
+  params.sensors.assign(2, sensor);
+  FakeStorage storage(kStorageBytes);
+  Bench b(core::kElbow, generated::PrototypeArm<double>().module[core::kElbow],
+          params, &storage);
+  b.sim().Start();
+  b.Run(0.2);
+  const auto reported = [&](int i) {
+    return static_cast<int16_t>(b.Upload(0x2201, static_cast<uint8_t>(i + 1))) *
+           0.01;
+  };
+  const auto fw = [&](double t) { return 25.0 * (t / kGain + kOffset); };
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(reported(i), fw(0.0), 0.011);
+  b.Nmt(0x01);
+  Enable(&b);
+  b.Run(1.0);
+  const ModulePlant& plant = b.sim().plant();
+  for (int i = 0; i < 2; ++i) {
+    const double t = plant.tension(i);
+    EXPECT_GT(t, 5.0) << "cable " << i;
+    EXPECT_NEAR(reported(i), fw(t), 0.02 * t) << "cable " << i;
+    EXPECT_GT(std::fabs(reported(i) - t), 1.0) << "the error shows";
+  }
 }
 
 TEST(SimulationTest, StoredParametersSurviveAPowerCycle) {
