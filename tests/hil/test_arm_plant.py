@@ -20,6 +20,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -28,7 +29,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hil_support import STATS, Transport, cdra_cli
+from hil_support import STATS, Transport, cdra_cli, netns_unavailable_reason
 
 import cdra
 import cdra.bus
@@ -41,6 +42,20 @@ POSE = {1: [0.0, 0.1, 0.0], 2: [0.5], 3: [0.0, 0.2, 0.0]}
 PAYLOADS = (0.0, 0.5)  # kg
 
 
+def read_states(folder: Path) -> dict[int, dict[str, Any]]:
+    """The coupled arm's three state files of one pass (the same virtual time)."""
+    end = time.monotonic() + 10.0
+    while True:
+        try:
+            docs = {n: json.loads((folder / f"node-{n}.state.json").read_text()) for n in NODES}
+            if len({d["time_s"] for d in docs.values()}) == 1:
+                return docs
+        except (OSError, ValueError):
+            pass
+        assert time.monotonic() < end, "no consistent state files"
+        time.sleep(0.02)
+
+
 @dataclass
 class ArmSim:
     transport: Transport
@@ -48,17 +63,7 @@ class ArmSim:
     proc: subprocess.Popen[bytes]
 
     def state(self) -> dict[int, dict[str, Any]]:
-        """The three state files of one pass (the same virtual time)."""
-        end = time.monotonic() + 10.0
-        while True:
-            try:
-                docs = {n: json.loads((self.folder / f"node-{n}.state.json").read_text()) for n in NODES}
-                if len({d["time_s"] for d in docs.values()}) == 1:
-                    return docs
-            except (OSError, ValueError):
-                pass
-            assert time.monotonic() < end, "no consistent state files"
-            time.sleep(0.02)
+        return read_states(self.folder)
 
     def state_after(self, virtual_s: float) -> dict[int, dict[str, Any]]:
         end = time.monotonic() + self.transport.wall(virtual_s) + 10.0
@@ -183,6 +188,58 @@ def test_payload_loads_the_arm_as_the_statics_predict(arm_sim: ArmSim) -> None:
         )
         # The payload's moment is a real change of the load (the arm sags under it as well).
         assert np.abs(load_change).max() > 0.2, (name, load_change)
+
+
+def _in_netns(ns: str, *cdra_args: str) -> subprocess.CompletedProcess[str]:
+    command = ["ip", "netns", "exec", ns, sys.executable, "-m", "cdra.cli", *cdra_args]
+    return subprocess.run(command, capture_output=True, text=True, timeout=120, check=False)
+
+
+def test_sim_up_coupled_starts_the_arm_that_sim_payload_drives(tmp_path: Path) -> None:
+    """`cdra sim up --coupled` end to end, on the default bus: in a network namespace of its own
+    (loopback only), so as not to meet the session's sims on their group and port."""
+    if reason := netns_unavailable_reason():
+        pytest.skip(reason)
+    ns = f"cdra-hil-coupled-{os.getpid()}"
+    subprocess.run(["ip", "netns", "add", ns], check=True)
+    try:
+        for args in (["link", "set", "lo", "up"], ["link", "set", "lo", "multicast", "on"]):
+            subprocess.run(["ip", "-n", ns, *args], check=True)
+        subprocess.run(["ip", "-n", ns, "route", "add", "224.0.0.0/4", "dev", "lo"], check=True)
+        folder = ["--runtime-dir", str(tmp_path)]
+        up = _in_netns(
+            ns,
+            "sim",
+            "up",
+            "--coupled",
+            "--payload",
+            "1.5",
+            "--interface",
+            "udp_multicast",
+            "--state-files",
+            *folder,
+            "--json",
+        )
+        assert up.returncode == 0, up.stderr
+        doc = json.loads(up.stdout)
+        assert [n["node"] for n in doc["nodes"]] == [1, 2, 3]
+        assert len({n["pid"] for n in doc["nodes"]}) == 1, "one process for the three"
+        try:
+            docs = read_states(tmp_path)
+            assert all(d["payload_kg"] == 1.5 for d in docs.values())
+            r = _in_netns(ns, "sim", "payload", "0.25", *folder, "--json")
+            assert r.returncode == 0 and json.loads(r.stdout) == {"payload_kg": 0.25}, r.stderr
+            end = time.monotonic() + 5.0
+            while read_states(tmp_path)[3]["payload_kg"] != 0.25:
+                assert time.monotonic() < end, "the payload did not reach the state files"
+                time.sleep(0.05)
+        finally:
+            down = _in_netns(ns, "sim", "down", *folder, "--json")
+        assert down.returncode == 0, down.stderr
+        assert [n["node"] for n in json.loads(down.stdout)["stopped"]] == [1, 2, 3]
+        assert not (tmp_path / "arm.ctl").exists(), "the control socket is removed on exit"
+    finally:
+        subprocess.run(["ip", "netns", "del", ns], check=False)
 
 
 def test_payload_command_refuses_bad_input_and_a_missing_arm(tmp_path: Path) -> None:
