@@ -109,6 +109,8 @@ def up(
 ) -> SimState:
     """Starts the three module controllers of the default arm and waits until each has booted;
     arm=True: the coupled arm in one process (`cdra-sim --arm`), with payload_kg at the tool tip."""
+    if payload_kg and not arm:
+        raise SimError("a payload needs the coupled arm (--coupled): a module alone has no tool tip")
     folder = folder or runtime_dir()
     existing = read_state(folder)
     if existing is not None and any(n.alive for n in existing.nodes):
@@ -125,8 +127,6 @@ def up(
     check_udp_stays_local(cfg, allow_lan)
     if truth is not None and not Path(truth).is_file():
         raise SimError(f"truth file {truth} does not exist")
-    if payload_kg and not arm:
-        raise SimError("a payload needs the coupled arm (--coupled): a module alone has no tool tip")
     exe = find_executable()
     clock, clock_name = _clock_args(clock_scale)
     folder.mkdir(parents=True, exist_ok=True)

@@ -11,10 +11,6 @@
 namespace cdra::sim {
 namespace {
 
-// A payload the cables could never hold (the arm's 250 N cables carry about
-// 5 kg, §5.2.5) is a typing error, not a test.
-constexpr double kMaxPayloadKg = 100.0;
-
 std::string PayloadField(const ArmPlant& arm) {
   char text[48];
   std::snprintf(text, sizeof(text), "\"payload_kg\": %.9g", arm.payload_kg());
@@ -33,8 +29,8 @@ void AddArmCommands(ControlCommands* commands, ArmPlant* arm) {
                                         ? std::strtod(args[0].c_str(), &end)
                                         : NAN;
                   if (args.size() != 1 || *end != '\0' || errno != 0 ||
-                      !std::isfinite(kg) || kg < 0.0 || kg > kMaxPayloadKg) {
-                    *error = "payload takes one mass in kg, 0 to 100";
+                      !std::isfinite(kg) || kg < 0.0) {
+                    *error = "payload takes one mass in kg, >= 0";
                     return false;
                   }
                   arm->set_payload_kg(kg);

@@ -45,11 +45,11 @@ TEST(ControlTest, ThePayloadVerbSetsTheArmsPayload) {
   EXPECT_EQ(commands.Handle("status"),
             "{\"ok\": true, \"time_s\": 1.500000, \"payload_kg\": 2.5}");
   EXPECT_EQ(commands.Handle("payload -1"),
-            "{\"ok\": false, \"error\": \"payload takes one mass in kg, 0 to "
-            "100\"}");
+            "{\"ok\": false, \"error\": \"payload takes one mass in kg, >= "
+            "0\"}");
   EXPECT_EQ(commands.Handle("payload"),
-            "{\"ok\": false, \"error\": \"payload takes one mass in kg, 0 to "
-            "100\"}");
+            "{\"ok\": false, \"error\": \"payload takes one mass in kg, >= "
+            "0\"}");
   EXPECT_EQ(plant.payload_kg(), 2.5) << "refused: unchanged";
   EXPECT_EQ(commands.Handle("cut \"x\""),
             "{\"ok\": false, \"error\": \"unknown command 'cut' (try help)\"}");

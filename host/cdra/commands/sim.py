@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -15,8 +16,8 @@ def _mass(text: str) -> float:
         kg = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a mass in kg, got {text!r}") from None
-    if not 0 <= kg <= 100:
-        raise argparse.ArgumentTypeError(f"expected a mass of 0 to 100 kg, got {text!r}")
+    if not (math.isfinite(kg) and kg >= 0):
+        raise argparse.ArgumentTypeError(f"expected a mass >= 0 kg, got {text!r}")
     return kg
 
 
@@ -54,7 +55,7 @@ def register(sub: Any) -> None:
     s_pay = ssub.add_parser(
         "payload", help="set the coupled arm's payload at the tool tip while it runs (cdra sim up --coupled)"
     )
-    s_pay.add_argument("kg", type=_mass, metavar="KG", help="the mass at the tool tip, kg (0 to 100)")
+    s_pay.add_argument("kg", type=_mass, metavar="KG", help="the mass at the tool tip, kg (>= 0)")
     for q in ssub.choices.values():
         q.add_argument("--runtime-dir", metavar="DIR", help="pid files, logs, storage (default $CDRA_SIM_DIR, ...)")
         json_option(q)
