@@ -34,6 +34,7 @@ from hil_support import STATS, Transport, cdra_cli, netns_unavailable_reason
 import cdra
 import cdra.bus
 from cdra import sim as cdra_sim
+from cdra.bus.motion import JOINT_MODE
 
 PORT = 43121  # not the session sims' 43113, nor the homing sims' 43120
 NODES = {1: "shoulder", 2: "elbow", 3: "wrist"}
@@ -137,11 +138,13 @@ def test_payload_loads_the_arm_as_the_statics_predict(arm_sim: ArmSim) -> None:
         for n in NODES:
             assert bus.heartbeats.wait_for_state(n, {0x7F}, 15.0), f"node {n}: no heartbeat"
         bus.sync.period_s = t.wall(bus.settings.sync_period_s)
-        # Every module enabled, holding home (where no weight has a lever: the arm stands
-        # upright), before any moves, so that none falls; the tolerance only says enabled
-        # (phi means nothing at theta = 0).
+        # Every module enabled in joint mode, holding where it is (home: the arm stands
+        # upright, no weight has a lever), before any moves, so that none falls.
         for n in NODES:
-            cdra.bus.move_node(bus, bus.node(n), [0.0] * len(POSE[n]), tolerance=0.5, timeout=t.wall(5.0))
+            node = bus.node(n)
+            node.nmt("start")
+            node.set_raw(node.od["Modes of operation"], JOINT_MODE)
+            node.enable()
         for n in (3, 2, 1):
             cdra.bus.move_node(bus, bus.node(n), POSE[n], tolerance=0.05, timeout=t.wall(5.0))
         seen = {}
@@ -164,7 +167,7 @@ def test_payload_loads_the_arm_as_the_statics_predict(arm_sim: ArmSim) -> None:
         # The gravity moment on each platform: the statics of what lies beyond its joint.
         statics = gravity_moments(kin, joints, kg)
         for n, name in NODES.items():
-            got = np.array(docs[n]["external_moment_nm"])
+            got = np.array(docs[n]["gravity_moment_nm"])
             # (applied at the start of the last plant step, the joints are after it: 100 us apart)
             assert np.abs(got - statics[name]).max() < 1e-3 * np.abs(got).max() + 1e-4, (name, got, statics[name])
         # At rest the cables balance it: A t = -M (4.1, N mm), t the firmware's measured tensions.
@@ -177,13 +180,13 @@ def test_payload_loads_the_arm_as_the_statics_predict(arm_sim: ArmSim) -> None:
     heavy, light = seen[PAYLOADS[1]], seen[PAYLOADS[0]]
     for n, name in NODES.items():
         change = heavy[1][n] - light[1][n]
-        load_change = np.array(heavy[0][n]["external_moment_nm"]) - np.array(light[0][n]["external_moment_nm"])
+        load_change = np.array(heavy[0][n]["gravity_moment_nm"]) - np.array(light[0][n]["gravity_moment_nm"])
         sag = np.array(heavy[0][n]["joints_rad"]) - np.array(POSE[n])
         STATS.add(
             f"coupled arm: {name}: {PAYLOADS[1]:g} kg at the tool tip (setpoints {POSE[n]} rad) "
             f"moved the measured tensions by {np.round(change, 1).tolist()} N; gravity moment "
-            f"{np.round(light[0][n]['external_moment_nm'], 3).tolist()} -> "
-            f"{np.round(heavy[0][n]['external_moment_nm'], 3).tolist()} N m; true joints - setpoints "
+            f"{np.round(light[0][n]['gravity_moment_nm'], 3).tolist()} -> "
+            f"{np.round(heavy[0][n]['gravity_moment_nm'], 3).tolist()} N m; true joints - setpoints "
             f"{np.round(sag, 4).tolist()} rad (no gravity feed-forward yet)"
         )
         # The payload's moment is a real change of the load (the arm sags under it as well).

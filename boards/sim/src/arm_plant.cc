@@ -15,7 +15,7 @@ ModuleRotations ArmPlant::rotations() const {
 void ArmPlant::ApplyGravity() {
   const ModuleMoments m = GravityMoments(arm_mm_, payload_kg_, rotations());
   for (int k = 0; k < core::kModuleCount; ++k) {
-    plants_[k]->SetExternalMoment(m[k]);
+    plants_[k]->SetGravityMoment(m[k]);
   }
 }
 

@@ -151,7 +151,7 @@ void ModulePlant::Step() {
   for (int i = 0; i < m; ++i) {
     motors_[i].Step(applied_[i], params_.transmission.MotorLoad(t(i)), dt);
   }
-  platform_.Step(moment + ClampMoment() + StopMoment() + external_, dt);
+  platform_.Step(moment + ClampMoment() + StopMoment() + gravity_, dt);
   time_us_ += params_.step_us;
 }
 

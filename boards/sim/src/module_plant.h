@@ -16,8 +16,8 @@
 // alpha = 0 (it only pushes alpha up).
 //
 // The joint stops (joint_stop.h) at the geometry's joint limits, the drives'
-// current limit and torque saturation (drive.h), and an external moment on
-// the platform (the coupled arm's gravity, arm_plant.h; zero alone).
+// current limit and torque saturation (drive.h), and the gravity moment on
+// the platform that the coupled arm sets (arm_plant.h; zero alone).
 //
 // One Step advances everything by the fixed step with semi-implicit Euler:
 // tensions from the state at the start of the step, then every velocity,
@@ -90,10 +90,10 @@ class ModulePlant {
   double torque(int cable) const { return command_[cable]; }
   double applied_torque(int cable) const { return applied_[cable]; }
 
-  // A moment on the platform besides the cables' (N m, base axes, about the
-  // joint centre), held until the next call: the coupled arm's gravity.
-  void SetExternalMoment(const Eigen::Vector3d& m) { external_ = m; }
-  const Eigen::Vector3d& external_moment() const { return external_; }
+  // The gravity moment on the platform (N m, base axes, about the joint
+  // centre), held until the next call: the coupled arm's (arm_plant.h).
+  void SetGravityMoment(const Eigen::Vector3d& m) { gravity_ = m; }
+  const Eigen::Vector3d& gravity_moment() const { return gravity_; }
 
   void Step();
   uint64_t time_us() const { return time_us_; }
@@ -140,7 +140,7 @@ class ModulePlant {
   std::vector<double> home_free_m_;  // free length at motor angle 0
   std::vector<double> command_;
   std::vector<double> applied_;
-  Eigen::Vector3d external_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
   std::vector<double> tension_;
   std::vector<float> reading_;
   std::mt19937 rng_;

@@ -53,8 +53,8 @@ std::string StateJson(int node_id, const std::string& module,
          List(m, [&](int i) { return plant.torque(i); }) +
          ", \"applied_torques_nm\": " +
          List(m, [&](int i) { return plant.applied_torque(i); }) +
-         ", \"external_moment_nm\": " +
-         List(3, [&](int i) { return plant.external_moment()(i); }) +
+         ", \"gravity_moment_nm\": " +
+         List(3, [&](int i) { return plant.gravity_moment()(i); }) +
          (arm ? ArmJson(*arm) : std::string()) + "}\n";
 }
 

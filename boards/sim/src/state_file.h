@@ -7,9 +7,9 @@
 // lengths_mm: attachment point to attachment point; free_lengths_mm: the
 // unstretched cable off the drum; torques_nm: the drives' commands,
 // applied_torques_nm: what the motors produce of them (drive.h: current
-// limit, saturation); external_moment_nm: the moment on the platform besides
-// the cables' (the coupled arm's gravity, base axes, about the joint centre;
-// zero for a module alone). In the coupled arm (--arm) also
+// limit, saturation); gravity_moment_nm: the coupled arm's gravity moment
+// on the platform (base axes, about the joint centre; zero for a module
+// alone). In the coupled arm (--arm) also
 //   "payload_kg": 2, "tool_pose": {"position_mm": [x, y, z],
 //                                  "rotation": [[...], [...], [...]]}
 // the true tool pose T_OF (3.35) of the three true platform rotations, in

@@ -166,7 +166,7 @@ TEST(ArmPlantTest, AStillPlatformAcceleratesByItsGravityMoment) {
     EXPECT_NEAR(plants[k].platform().angular_velocity().y(), w,
                 1e-9 * std::fabs(w) + 1e-12)
         << "module " << k;
-    EXPECT_EQ(plants[k].external_moment(), want[k]);
+    EXPECT_EQ(plants[k].gravity_moment(), want[k]);
   }
   // The tool pose is the core's of the true rotations.
   const core::RigidTransform<double> t = arm.ToolPose();
