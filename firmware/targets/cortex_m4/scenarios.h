@@ -15,6 +15,7 @@
 #include "cdra/core/fk_result.h"
 #include "cdra/core/fk_revolute.h"
 #include "cdra/core/fk_tetrahedron.h"
+#include "cdra/core/gravity.h"
 #include "cdra/core/lie.h"
 #include "cdra/core/manipulability.h"
 #include "cdra/core/module.h"
@@ -404,6 +405,20 @@ void OptimalTensionScenario(Outputs<T>& out) {
   }
 }
 
+// The known moments of gravity and a 2 kg payload (gravity.h) at a bent
+// pose, and the potential energy there.
+template <typename T>
+void KnownMomentScenario(Outputs<T>& out) {
+  const ArmGeometry<T> arm = generated::PrototypeArm<T>();
+  core::ArmJoints<T> q;
+  q.shoulder = Vec3<T>(T(0.5), T(0.9), T(-0.2));
+  q.elbow = T(0.7);
+  q.wrist = Vec3<T>(T(-0.6), T(0.5), T(0.3));
+  const core::GravityMoments<T> m = core::KnownMoments(arm, q, T(2));
+  for (int k = 0; k < core::kModuleCount; ++k) out.PutAll(m.d[k]);
+  out.Put(core::PotentialEnergy(arm, q, T(2)));
+}
+
 template <typename T>
 struct Scenario {
   const char* name;
@@ -431,6 +446,8 @@ inline constexpr Scenario<T> kScenarios[] = {
     {"velocity and acceleration maps", &VelocityMaps<T>, 1e-3f, 1e-4f},
     {"optimal tensions, position cables (5.1-5.2)", &OptimalTensionScenario<T>,
      1e-2f, 1e-4f},
+    {"known moments of gravity and payload", &KnownMomentScenario<T>, 1e-2f,
+     1e-4f},
 };
 
 template <typename T>
