@@ -227,4 +227,4 @@ sdo_abort:
     when: 0x1010 or 0x1011 written with a value other than the 'save' or 'load' signature
   - code: 0x08000022
     name: device_state
-    when: a configuration object (0x2000-0x2084, PERSIST_APP) written while operation is enabled
+    when: a configuration object (0x2000-0x2086, PERSIST_APP) written while operation is enabled

@@ -351,9 +351,10 @@ class Model:
             raise EdsError(f"0x1016: at most {MAX_CONSUMERS} consumers")
 
     def _check_pdos(self, comm: int, mapping: int, receive: bool) -> None:
+        # PDOs keep their numbers (cdra has RPDO1 and RPDO4); the firmware's slots go to the highest.
         present = sorted(i - comm for i in self.od if comm <= i < comm + 0x200)
-        if present != list(range(len(present))) or len(present) > MAX_PDOS:
-            raise EdsError(f"0x{comm:04X}: PDOs must be numbered 1..n, n <= {MAX_PDOS}")
+        if present and present[-1] >= MAX_PDOS:
+            raise EdsError(f"0x{comm:04X}: PDOs must be numbered 1..{MAX_PDOS}")
         for n in present:
             count = self.find(mapping + n, 0)
             if count is None:

@@ -149,3 +149,12 @@ def test_home_reasons_name_the_module_and_say_nothing_was_stored() -> None:
     assert "not held in its homing clamps" in result(HomingState.TOO_FAR).reason()
     assert result(HomingState.INTERRUPTED).reason().endswith("homing interrupted: home not set, nothing stored")
     assert not result(HomingState.REFUSED).attained and result(HomingState.ATTAINED).attained
+
+
+def test_move_arm_bad_input_is_one_line_before_anything_moves() -> None:
+    closed = ["--interface", "socketcan", "--channel", "no-such-can"]
+    assert "--angles: angles: expected 7 joint angles (rad), got 2" in one_error("move-arm", *closed, "--angles", "1,2")
+    assert "--pose: pose: expected 12 numbers" in one_error("move-arm", *closed, "--pose", "1 2 3")
+    assert "argument --speed: expected a positive number, got '0'" in one_error(
+        "move-arm", *EMPTY, "--angles", "0,0,0,0,0,0,0", "--speed", "0"
+    )

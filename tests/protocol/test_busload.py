@@ -50,25 +50,25 @@ def test_default_configuration_within_budget() -> None:
 
 
 def test_default_budget_figure() -> None:
-    """The README's figure: SYNC 250 Hz, RPDO1 and TPDO1 at 250 Hz, TPDO2-4 at 125 Hz, x3 nodes."""
+    """The README's figure: SYNC 250 Hz, RPDO1, RPDO4 (6 bytes) and TPDO1 at 250 Hz, TPDO2-4 at 125 Hz, x3 nodes."""
     budget = busload.compute()
     expected = (
         55 * 250  # SYNC
-        + 3 * (135 * 250 * 2 + 135 * 125 * 3)  # RPDO1, TPDO1, TPDO2-4
+        + 3 * (135 * 250 * 2 + 115 * 250 + 135 * 125 * 3)  # RPDO1, TPDO1, RPDO4, TPDO2-4
         + 3 * 65 * 10  # node heartbeats
         + 65 * 10  # host heartbeat
         + 3 * 135 * 20  # EMCY at the 50 ms inhibit time
         + 100 * 135  # SDO/NMT allowance
     )
     assert budget.bits_per_s == pytest.approx(expected)
-    assert budget.load == pytest.approx(0.392325)
+    assert budget.load == pytest.approx(0.478575)
 
 
 def test_every_pdo_of_every_node_is_counted(ods: dict) -> None:
     budget = busload.compute()
     sources = {s.source for s in budget.streams}
     for name in ("shoulder", "elbow", "wrist"):
-        for pdo in ("RPDO1", "TPDO1", "TPDO2", "TPDO3", "TPDO4"):
+        for pdo in ("RPDO1", "RPDO4", "TPDO1", "TPDO2", "TPDO3", "TPDO4"):
             assert f"{name} {pdo}" in sources
         assert f"{name} heartbeat" in sources
     assert "host SYNC" in sources
@@ -130,9 +130,9 @@ def test_emcy_without_inhibit_is_unbounded(tmp_path: Path) -> None:
 def test_cli_table_and_json() -> None:
     tool = [sys.executable, "-m", "cdra_protocol.busload"]
     table = subprocess.run(tool, capture_output=True, text=True, check=True).stdout
-    assert "39.23%" in table
+    assert "47.86%" in table
     assert "within the 60% budget" in table
     out = subprocess.run([*tool, "--json"], capture_output=True, text=True, check=True).stdout
     doc = json.loads(out)
-    assert doc["load"] == pytest.approx(0.392325)
-    assert len(doc["streams"]) == 24
+    assert doc["load"] == pytest.approx(0.478575)
+    assert len(doc["streams"]) == 27

@@ -224,10 +224,10 @@ def test_node_ids(bus: dict) -> None:
 def test_pdo_mapping_is_static_and_consistent(node_id: int, ods: dict) -> None:
     od = ods[node_id]
     pdos = od_model.pdos(od)
-    assert [p.name for p in pdos] == ["RPDO1", "TPDO1", "TPDO2", "TPDO3", "TPDO4"]
+    assert [p.name for p in pdos] == ["RPDO1", "RPDO4", "TPDO1", "TPDO2", "TPDO3", "TPDO4"]
     for p in pdos:
         assert p.enabled
-        assert p.dlc == 8
+        assert p.dlc == (6 if p.name == "RPDO4" else 8)  # RPDO4: the three joint velocity setpoints
         mapping = od[(0x1600 if p.direction == "rx" else 0x1A00) + p.number - 1]
         assert all(v.access_type == "ro" for v in mapping.values()), "static mapping"
         for e in p.entries:

@@ -40,6 +40,7 @@ App::App(const hal::Board& board, const AppConfig& config)
 
 void App::Start() {
   node_.Start();  // loads the parameters: OnReset(kNode)
+  WriteLoopPeriods();
   drive_.InitialisationDone();
   control_task_id_ = scheduler_.Add(&control_task_, config_.control_period_us);
   scheduler_.Add(&housekeeping_task_, config_.housekeeping_period_us);
@@ -77,7 +78,16 @@ void App::OnReset(canopen::ResetKind kind) {
   engaged_count_ = 0;
   reported_ = 0;
   heartbeat_fault_ = false;
+  joint_rates_fresh_ = false;
+  WriteLoopPeriods();
   Reconfigure();
+}
+
+// 0x2085: what the tasks run at, read-only (docs/control.md, Loop rates).
+void App::WriteLoopPeriods() {
+  od::Storage& v = values();
+  v.loop_periods.control_period = config_.control_period_us;
+  v.loop_periods.housekeeping_period = config_.housekeeping_period_us;
 }
 
 void App::OnSync(uint8_t /*counter*/) {
@@ -90,7 +100,13 @@ void App::OnSync(uint8_t /*counter*/) {
   v.capture_control = 2;
 }
 
-void App::OnRpdoWritten(size_t /*pdo*/) {
+void App::OnRpdoWritten(size_t pdo) {
+  // RPDO4 (cdra.eds): the joint rates for the joint setpoint of the same
+  // SYNC; the node writes it before RPDO1 (node.cc).
+  if (pdo == kJointRatePdo) {
+    joint_rates_fresh_ = true;
+    return;
+  }
   // RPDO1's static mapping (cdra.eds): controlword, joint angle setpoints.
   ApplyControlword();
   ApplyJointSetpoint();
@@ -143,6 +159,9 @@ void App::OnObjectWritten(const canopen::OdEntry& entry) {
       return;
     case od::kJointAngleSetpointIndex:
       ApplyJointSetpoint();
+      return;
+    case od::kJointVelocitySetpointIndex:
+      joint_rates_fresh_ = true;
       return;
     case od::kCableLengthSetpointIndex:
       ApplyLengthSetpoint();
@@ -238,8 +257,14 @@ void App::ApplyJointSetpoint() {
   }
   const int dof = controller_.parameters().dof();
   const core::JointVector<float> q = JointSetpoint(values(), dof);
+  // Joint rates written since the last setpoint go with this one (a
+  // Hermite segment); a setpoint without is approached linearly.
+  const core::JointVector<float> q_dot = JointRateSetpoint(values(), dof);
+  const bool with_rates = joint_rates_fresh_;
+  joint_rates_fresh_ = false;
   int joint = -1;
-  switch (controller_.SetJointTarget(q, &joint)) {
+  switch (controller_.SetJointTarget(q, &joint,
+                                     with_rates ? &q_dot : nullptr)) {
     case SetpointResult::kAccepted:
       node_.ClearError(kEmcySetpointRejected);
       return;

@@ -22,7 +22,25 @@ CableLoop::CableLoop(const Parameters& p)
       max_speed_(p.actuation.max_speed_mm_s),
       min_tension_(p.limits.min_tension_n),
       max_tension_(p.CommandMaxTension()),
-      slew_n_per_s_(p.output.tension_slew_n_per_s) {}
+      slew_n_per_s_(p.output.tension_slew_n_per_s),
+      drive_mass_kg_(DriveMass(p)) {}
+
+// The drive's inertia J seen at the cable: a winding acceleration a takes
+// J (belt / r)^2 a of the motor's force before the cable feels any.
+float CableLoop::DriveMass(const Parameters& p) {
+  const float r_m = p.actuation.drum_radius_mm * 1e-3f;
+  const float k = p.actuation.belt_ratio / r_m;
+  return p.feedforward.drive_inertia_kg_m2 * k * k;
+}
+
+void CableLoop::set_reference_acceleration(
+    const core::CableVector<float>& l_ddot) {
+  const int m = static_cast<int>(l_ddot.size());
+  for (int i = 0; i < kMaxCables; ++i) {
+    // mm/s^2 of length; winding is -l, and kg mm/s^2 is 1e-3 N.
+    inertial_[i] = i < m ? -drive_mass_kg_ * l_ddot(i) * 1e-3f : 0.0f;
+  }
+}
 
 float CableLoop::Slew(int i, float t, float dt) {
   if (slew_primed_ && slew_n_per_s_ > 0.0f) {
@@ -38,6 +56,7 @@ void CableLoop::Reset() {
   for (int i = 0; i < kMaxCables; ++i) {
     length_integral_[i] = 0.0f;
     tension_integral_[i] = 0.0f;
+    inertial_[i] = 0.0f;
   }
   position_mask_ = 0;
 }
@@ -53,7 +72,8 @@ float CableLoop::PositionCable(int i, float e, float e_integrated, float wind,
   if (governed) push = 0.0f;
   out->speed_limited = out->speed_limited || governed;
   const float t_ff = core::Clamp(feedforward, min_tension_, max_tension_);
-  const float t_wanted = t_ff + push + gains_.position_kd * (ref_wind - wind);
+  const float t_wanted = t_ff + push + gains_.position_kd * (ref_wind - wind) +
+                         inertial_[i];
   const float t =
       Slew(i, core::Clamp(t_wanted, min_tension_, max_tension_), dt);
   out->tension_limited = out->tension_limited || t != t_wanted;
@@ -64,10 +84,11 @@ float CableLoop::PositionCable(int i, float e, float e_integrated, float wind,
 }
 
 float CableLoop::TensionCable(int i, float sp, float measured, float wind,
-                              float base_wind, float dt, CableLoopOutput* out) {
+                              float base_wind, float inertial, float dt,
+                              CableLoopOutput* out) {
   sp = core::Clamp(sp, min_tension_, max_tension_);
   const float err = sp - measured;
-  float t_wanted = sp + gains_.tension_kp * err +
+  float t_wanted = sp + inertial + gains_.tension_kp * err +
                    gains_.tension_ki * tension_integral_[i] -
                    gains_.position_kd * (wind - base_wind);
   if (wind > max_speed_ || wind < -max_speed_) {
@@ -114,7 +135,7 @@ CableLoopOutput CableLoop::Tension(const core::CableVector<float>& tension,
   out.tension.resize(m);
   for (int i = 0; i < m; ++i) {
     out.tension(i) =
-        TensionCable(i, setpoint(i), tension(i), -rate(i), 0.0f, dt, &out);
+        TensionCable(i, setpoint(i), tension(i), -rate(i), 0.0f, 0.0f, dt, &out);
   }
   position_mask_ = 0;
   return out;
@@ -149,7 +170,7 @@ CableLoopOutput CableLoop::Hybrid(const core::CableVector<float>& length,
       if (!integrate) length_integral_[i] = integral;
     } else {
       out.tension(i) = TensionCable(i, optimum(i), tension(i), -rate(i),
-                                    -rigid_rate(i), dt, &out);
+                                    -rigid_rate(i), inertial_[i], dt, &out);
       // A force cable that becomes a position cable slews from here.
       last_position_[i] = out.tension(i);
     }

@@ -159,7 +159,8 @@ void ModuleController::Resume(Mode mode) {
 }
 
 SetpointResult ModuleController::SetJointTarget(
-    const core::JointVector<float>& q, int* joint) {
+    const core::JointVector<float>& q, int* joint,
+    const core::JointVector<float>* q_dot) {
   *joint = -1;
   if (mode_ != Mode::kJointAngles || hold_) return SetpointResult::kIgnored;
   // While taking up, the latest accepted target waits for the pose.
@@ -172,6 +173,7 @@ SetpointResult ModuleController::SetJointTarget(
     return r;
   }
   if (!setpoint_.joint_mode()) return SetpointResult::kIgnored;
+  if (q_dot != nullptr) return setpoint_.SetJointTarget(q, *q_dot, joint);
   return setpoint_.SetJointTarget(q, joint);
 }
 
@@ -260,6 +262,7 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
     UpdateFeedforward();
     hybrid_now_ = HybridNow();
     loop_.set_taking_up(take_up_.active());
+    loop_.set_reference_acceleration(setpoint_.accelerations());
     if (hybrid_now_) {
       const core::CableMask position = selector_.current().mask;
       out_ = loop_.Hybrid(m_.length, m_.rate, m_.tension, setpoint_.lengths(),

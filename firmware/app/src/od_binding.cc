@@ -5,7 +5,7 @@
 namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
-  return (index >= od::kModuleIndex && index <= od::kPositionLoopOutputIndex) ||
+  return (index >= od::kModuleIndex && index <= od::kFeedForwardIndex) ||
          (index >= od::kHomeEncoderCountsIndex &&
           index <= od::kHomingTensionGainIndex &&
           index != od::kHomingResultIndex);
@@ -70,6 +70,7 @@ Parameters ReadParameters(const od::Storage& v) {
   p.take_up = {tu.taut_tension_fraction, tu.rest_speed, tu.hold_time,
                tu.timeout};
   p.output = {v.position_loop_output.tension_slew_limit};
+  p.feedforward = {v.feed_forward.drive_inertia};
   return p;
 }
 
@@ -99,6 +100,15 @@ core::JointVector<float> JointSetpoint(const od::Storage& v, int dof) {
     q(k) = static_cast<float>(v.joint_angle_setpoint[k]) * kAngleUnitRad;
   }
   return q;
+}
+
+core::JointVector<float> JointRateSetpoint(const od::Storage& v, int dof) {
+  core::JointVector<float> q_dot(dof);
+  for (int k = 0; k < dof; ++k) {
+    q_dot(k) =
+        static_cast<float>(v.joint_velocity_setpoint[k]) * kAngleRateUnitRadS;
+  }
+  return q_dot;
 }
 
 core::CableVector<float> LengthSetpoint(const od::Storage& v, int cables) {

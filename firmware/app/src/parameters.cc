@@ -124,6 +124,12 @@ ParamError CheckOutput(const OutputParams& o) {
   return ok ? ParamError::kOk : ParamError::kOutput;
 }
 
+ParamError CheckFeedForward(const FeedForwardParams& f) {
+  const bool ok =
+      NonNegative(f.drive_inertia_kg_m2) && Finite(f.drive_inertia_kg_m2);
+  return ok ? ParamError::kOk : ParamError::kFeedForward;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -157,6 +163,8 @@ const char* ToString(ParamError e) {
     case ParamError::kOutput:
       return "position loop output (0x2084): a slew limit below 0 or not "
              "finite";
+    case ParamError::kFeedForward:
+      return "feed-forward (0x2086): a drive inertia below 0 or not finite";
   }
   return "unknown";
 }
@@ -181,6 +189,7 @@ ParamError Validate(const Parameters& p) {
     e = CheckTakeUp(p.take_up, p.faults.low_tension_fraction);
   }
   if (e == ParamError::kOk) e = CheckOutput(p.output);
+  if (e == ParamError::kOk) e = CheckFeedForward(p.feedforward);
   return e;
 }
 

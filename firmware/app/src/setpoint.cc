@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "cdra/core/cable_kinematics.h"
+#include "cdra/core/joint_rates.h"
 #include "cdra/core/scalar.h"
 #include "cdra/core/tension_closure.h"
 
@@ -51,8 +52,11 @@ void SetpointGenerator::ResetJoints(const core::JointVector<float>& q) {
   q_ = q;
   q_target_ = q;
   q_rate_ = core::JointVector<float>::Zero(q.size());
+  q_dot_ = core::JointVector<float>::Zero(q.size());
+  hermite_ = false;
   l_ = Lengths(q);
   l_rate_ = core::CableVector<float>::Zero(l_.size());
+  l_accel_ = core::CableVector<float>::Zero(l_.size());
   at_target_ = true;
   limited_ = false;
 }
@@ -63,6 +67,9 @@ void SetpointGenerator::ResetLengths(const core::CableVector<float>& l) {
   l_target_ = l;
   l_speed_ = core::CableVector<float>::Zero(l.size());
   l_rate_ = core::CableVector<float>::Zero(l.size());
+  l_accel_ = core::CableVector<float>::Zero(l.size());
+  q_dot_ = core::JointVector<float>::Zero(geometry_.dof());
+  hermite_ = false;
   at_target_ = true;
   limited_ = false;
 }
@@ -100,16 +107,71 @@ SetpointResult SetpointGenerator::SetJointTarget(
     const core::JointVector<float>& q, int* joint) {
   const SetpointResult checked = CheckJointTarget(q, joint);
   if (checked != SetpointResult::kAccepted) return checked;
-  const int n = geometry_.dof();
   q_target_ = q;
+  LeaveSegment();
+  at_target_ = false;
+  return SetpointResult::kAccepted;
+}
+
+SetpointResult SetpointGenerator::SetJointTarget(
+    const core::JointVector<float>& q, const core::JointVector<float>& q_dot,
+    int* joint) {
+  const SetpointResult checked = CheckJointTarget(q, joint);
+  if (checked != SetpointResult::kAccepted) return checked;
+  const int n = geometry_.dof();
+  if (q_dot.size() != n) return SetJointTarget(q, joint);
+  q_target_ = q;
+  const float rate = limits_.max_joint_rate_rad_s;
+  seg_q0_ = q_;
+  seg_v0_ = q_dot_.size() == n ? q_dot_ : core::JointVector<float>::Zero(n);
+  seg_dq_ = JointError();
+  seg_v1_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    seg_v1_(k) = std::isfinite(q_dot(k)) ? core::Clamp(q_dot(k), -rate, rate)
+                                         : 0.0f;
+  }
+  seg_t_ = limits_.interpolation_s;
+  tau_ = 0.0f;
+  scale_ = 1.0f;
+  hermite_ = true;
+  at_target_ = false;
+  return SetpointResult::kAccepted;
+}
+
+void SetpointGenerator::LeaveSegment() {
+  hermite_ = false;
+  const int n = geometry_.dof();
   const float rate = limits_.max_joint_rate_rad_s;
   const core::JointVector<float> d = JointError();
   q_rate_.resize(n);
   for (int k = 0; k < n; ++k) {
     q_rate_(k) = core::Clamp(d(k) / limits_.interpolation_s, -rate, rate);
   }
-  at_target_ = false;
-  return SetpointResult::kAccepted;
+}
+
+// Cubic Hermite basis on u = tau / T in [0, 1]; past the end, the segment
+// goes on at its end rates (no acceleration).
+void SetpointGenerator::Segment(float tau, core::JointVector<float>* q,
+                                core::JointVector<float>* q_dot,
+                                core::JointVector<float>* q_ddot) const {
+  const float t = seg_t_;
+  if (tau >= t) {
+    *q = seg_q0_ + seg_dq_ + seg_v1_ * (tau - t);
+    *q_dot = seg_v1_;
+    *q_ddot = core::JointVector<float>::Zero(seg_v1_.size());
+    return;
+  }
+  const float u = tau / t, u2 = u * u, u3 = u2 * u;
+  const float h01 = -2.0f * u3 + 3.0f * u2;
+  const float h10 = u3 - 2.0f * u2 + u, h11 = u3 - u2;
+  const float d01 = 6.0f * (u - u2);
+  const float d10 = 3.0f * u2 - 4.0f * u + 1.0f, d11 = 3.0f * u2 - 2.0f * u;
+  const float dd01 = 6.0f - 12.0f * u;
+  const float dd10 = 6.0f * u - 4.0f, dd11 = 6.0f * u - 2.0f;
+  *q = seg_q0_ + h01 * seg_dq_ + t * (h10 * seg_v0_ + h11 * seg_v1_);
+  *q_dot = (d01 / t) * seg_dq_ + d10 * seg_v0_ + d11 * seg_v1_;
+  *q_ddot = (dd01 / (t * t)) * seg_dq_ + (dd10 / t) * seg_v0_ +
+            (dd11 / t) * seg_v1_;
 }
 
 bool SetpointGenerator::SetLengthTarget(const core::CableVector<float>& l) {
@@ -124,14 +186,19 @@ void SetpointGenerator::Hold() {
   q_target_ = q_;
   l_target_ = l_;
   q_rate_.setZero();
+  q_dot_.setZero();
+  hermite_ = false;
   l_speed_.setZero();
   l_rate_.setZero();
+  l_accel_.setZero();
   at_target_ = true;
 }
 
 void SetpointGenerator::Step(float dt) {
   limited_ = false;
-  if (joint_mode_) {
+  if (joint_mode_ && hermite_) {
+    StepHermite(dt);
+  } else if (joint_mode_) {
     StepJoints(dt);
   } else {
     StepLengths(dt);
@@ -167,9 +234,65 @@ void SetpointGenerator::StepJoints(float dt) {
     q(0) = core::WrapAngle(q(0));
   }
   l_rate_ = (l - l_) / dt;
+  l_accel_.setZero();
+  q_dot_ = step / dt;
   q_ = q;
   l_ = l;
   at_target_ = JointError().cwiseAbs().maxCoeff() == 0.0f;
+}
+
+void SetpointGenerator::StepHermite(float dt) {
+  // A whole period past the segment's end and no new target: the host
+  // stopped streaming; the rest is a plain approach to the last target.
+  if (tau_ >= 2.0f * seg_t_) {
+    LeaveSegment();
+    StepJoints(dt);
+    return;
+  }
+  const int n = static_cast<int>(q_.size());
+  const float vmax = limits_.max_cable_speed_mm_s;
+  const float rate = limits_.max_joint_rate_rad_s;
+  core::JointVector<float> q(n), q_dot(n), q_ddot(n), step(n);
+  // The segment's time per real time: slowed until no joint exceeds its
+  // rate and no cable the spooling speed. It starts from the last step's
+  // (at most doubled), where the path is nearly linear over one step, so
+  // that one or two passes settle it.
+  float scale = std::fmin(1.0f, 2.0f * scale_);
+  Segment(tau_ + scale * dt, &q, &q_dot, &q_ddot);
+  for (int pass = 0; pass < 3; ++pass) {
+    step = q - q_;
+    if (PhiWraps()) step(0) = core::WrapAngle(step(0));
+    const float joint = step.cwiseAbs().maxCoeff() / (rate * dt);
+    const float cable = MaxAbs(Lengths(q) - l_) / (vmax * dt);
+    const float over = std::fmax(joint, cable);
+    if (!(over > 1.0f)) break;
+    scale *= 0.999f / over;
+    limited_ = true;
+    Segment(tau_ + scale * dt, &q, &q_dot, &q_ddot);
+  }
+  tau_ += scale * dt;
+  scale_ = scale;
+  q_dot *= scale;
+  q_ddot *= scale * scale;
+  const bool arrived = tau_ >= seg_t_ && seg_v1_.cwiseAbs().maxCoeff() == 0.0f;
+  if (arrived) {
+    q = q_target_;
+    q_dot.setZero();
+    q_ddot.setZero();
+    hermite_ = false;
+    q_rate_.setZero();
+  }
+  if (PhiWraps() && std::fabs(q(0)) > core::Pi<float>()) {
+    q(0) = core::WrapAngle(q(0));
+  }
+  const core::CableState<float> cables =
+      core::ComputeCables(geometry_, core::ModuleRotation(geometry_, q));
+  l_rate_ = core::JointCableRates(geometry_, cables, q, q_dot);
+  l_accel_ = core::JointCableAccelerations(geometry_, cables, q, q_dot, q_ddot);
+  q_dot_ = q_dot;
+  q_ = q;
+  l_ = cables.length;
+  at_target_ = arrived;
 }
 
 void SetpointGenerator::StepLengths(float dt) {

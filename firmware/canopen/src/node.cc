@@ -137,13 +137,18 @@ void Node::Configure() {
 }
 
 void Node::ConfigurePdos() {
+  // RPDOs keep their numbers: up to the highest one the dictionary has,
+  // a missing one (cdra has RPDO1 and RPDO4) configures as disabled (its
+  // COB-ID reads as invalid).
   rpdo_count_ = 0;
-  while (rpdo_count_ < kMaxPdos &&
-         od_.HasObject(static_cast<uint16_t>(kRpdoCommBase + rpdo_count_))) {
-    rpdos_[rpdo_count_].Configure(
-        od_, static_cast<uint16_t>(kRpdoCommBase + rpdo_count_),
-        static_cast<uint16_t>(kRpdoMapBase + rpdo_count_));
-    ++rpdo_count_;
+  for (size_t i = 0; i < kMaxPdos; ++i) {
+    if (od_.HasObject(static_cast<uint16_t>(kRpdoCommBase + i))) {
+      rpdo_count_ = i + 1;
+    }
+  }
+  for (size_t i = 0; i < rpdo_count_; ++i) {
+    rpdos_[i].Configure(od_, static_cast<uint16_t>(kRpdoCommBase + i),
+                        static_cast<uint16_t>(kRpdoMapBase + i));
   }
   tpdo_count_ = 0;
   while (tpdo_count_ < kMaxPdos &&
@@ -231,7 +236,10 @@ void Node::OnSync(uint8_t counter, uint64_t now_us) {
   for (size_t i = 0; i < tpdo_count_; ++i) {
     if (tpdos_[i].OnSync()) SendTpdo(tpdos_[i], now_us);
   }
-  for (size_t i = 0; i < rpdo_count_; ++i) {
+  // Highest number first, so that RPDO1, whose controlword and setpoints
+  // the application acts on at once, comes last and finds the data the
+  // other RPDOs of this SYNC carry (RPDO4's joint rates) already written.
+  for (size_t i = rpdo_count_; i-- > 0;) {
     if (rpdos_[i].OnSync()) listener_.OnRpdoWritten(i);
   }
 }

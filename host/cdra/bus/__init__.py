@@ -14,6 +14,7 @@ The object dictionary is protocol/cdra.eds (`cdra.bus.protocol`), read for every
 the host's heartbeat runs while connected.
 """
 
+from cdra.bus.arm_motion import ArmMoveResult, move_arm
 from cdra.bus.config import BusConfig, resolve
 from cdra.bus.connection import ArmBus, connect
 from cdra.bus.drive import DriveState, decode_statusword
@@ -25,6 +26,7 @@ from cdra.bus.node import Identity, ModuleNode, Telemetry
 
 __all__ = [
     "ArmBus",
+    "ArmMoveResult",
     "BusConfig",
     "BusError",
     "DriveState",
@@ -42,6 +44,7 @@ __all__ = [
     "connect",
     "decode_statusword",
     "home_nodes",
+    "move_arm",
     "move_node",
     "resolve",
 ]

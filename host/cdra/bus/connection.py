@@ -7,7 +7,7 @@ import struct
 import time
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import can
 
@@ -26,6 +26,9 @@ from cdra.bus.network import (
 from cdra.bus.node import ModuleNode
 from cdra.bus.sim_state import running_bus_layer
 from cdra.bus.udp_guard import check_udp_stays_local
+
+if TYPE_CHECKING:
+    from cdra.bus.arm_motion import ArmMoveResult
 
 DEFAULT_SDO_TIMEOUT_S = 0.5
 DEFAULT_STATE_TIMEOUT_S = 2.0
@@ -90,6 +93,17 @@ class ArmBus:
         self.network.check()
         if self.sync.error is not None:
             raise BusError(f"SYNC producer stopped: {self.sync.error}")
+
+    def move_to(self, target: Any, **options: Any) -> ArmMoveResult:
+        """Moves the whole arm to a tool pose T_OF (or a posture) and returns where it ended.
+
+        `cdra.bus.arm_motion.move_arm` with this bus: the core's IK, one path for all three
+        modules within the rate limits, checked at every sample before anything moves, streamed
+        at the SYNC rate with the joint rates fed forward. Options as move_arm's.
+        """
+        from cdra.bus.arm_motion import move_arm  # noqa: PLC0415 (arm_motion imports this module's types)
+
+        return move_arm(self, target, **options)
 
     # --- nodes --------------------------------------------------------------
 

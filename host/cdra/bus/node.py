@@ -442,7 +442,9 @@ class ModuleNode:
 
 
 class RpdoSender:
-    """RPDO1 (controlword and joint setpoints) sent by the SYNC producer before each SYNC."""
+    """RPDO1 (controlword and joint setpoints) sent by the SYNC producer before each SYNC, and
+    RPDO4 (the joint velocity setpoints, 0x2120) before it once `set_rates` gave some: the node
+    then interpolates by cubic Hermite segments (docs/motion.md); without, linearly."""
 
     def __init__(self, node: ModuleNode) -> None:
         self.node = node
@@ -450,6 +452,10 @@ class RpdoSender:
         vars_ = {_key(v.od): v for v in self.map}
         self._controlword = vars_[_key(node.od["Controlword"])]
         self._joints = [vars_[_key(e)] for e in _entries(node.od["Joint angle setpoint"])]
+        self.rate_map = node.remote.rpdo.map[4]
+        rate_vars = {_key(v.od): v for v in self.rate_map}
+        self._rates = [rate_vars[_key(e)] for e in _entries(node.od["Joint velocity setpoint"])]
+        self._send_rates = False
         self._lock = threading.Lock()
         self.sent = 0
 
@@ -459,7 +465,17 @@ class RpdoSender:
             for k, var in enumerate(self._joints):
                 var.raw = round((joints[k] if k < len(joints) else 0.0) / float(var.od.factor))
 
+    def set_rates(self, rates: list[float] | None) -> None:
+        """The joint rates (rad/s) at the joint setpoint of `set`; None stops sending RPDO4."""
+        with self._lock:
+            self._send_rates = rates is not None
+            for k, var in enumerate(self._rates):
+                x = rates[k] if rates is not None and k < len(rates) else 0.0
+                var.raw = max(-32768, min(32767, round(x / float(var.od.factor))))
+
     def __call__(self) -> None:
         with self._lock:
+            if self._send_rates:
+                self.rate_map.transmit()
             self.map.transmit()
             self.sent += 1

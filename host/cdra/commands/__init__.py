@@ -1,5 +1,5 @@
 """The bus commands of `cdra` (docs/bus.md), one module per group: scan (scan, status), drive
-(enable, disable, reset, quickstop), nmt, params, move, home, monitor and sim; common holds what they
+(enable, disable, reset, quickstop), nmt, params, move, move_arm (move-arm), home, monitor and sim; common holds what they
 share.
 
 `register(subparsers)` adds them to the `cdra` parser; each sets `bus_handler`, which
@@ -16,7 +16,7 @@ import sys
 from typing import Any, TextIO
 
 from cdra.bus import BusError, RuntimeFault
-from cdra.commands import drive, home, monitor, move, nmt, params, scan, sim
+from cdra.commands import drive, home, monitor, move, move_arm, nmt, params, scan, sim
 from cdra.commands.common import one_line
 
 BUS_COMMANDS = (
@@ -29,11 +29,12 @@ BUS_COMMANDS = (
     "nmt",
     "params",
     "move",
+    "move-arm",
     "home",
     "monitor",
     "sim",
 )
-GROUPS = (scan, drive, nmt, params, move, home, monitor, sim)  # in the order of BUS_COMMANDS
+GROUPS = (scan, drive, nmt, params, move, move_arm, home, monitor, sim)  # in the order of BUS_COMMANDS
 
 
 class BusInputError(ValueError):

@@ -119,6 +119,35 @@ TEST(CableLoop, TheIntegralDoesNotWindUpAgainstAClip) {
   EXPECT_NEAR(out.tension(0), 30.0f, 1e-3f);
 }
 
+// 0x2086: the reference's cable acceleration goes through the drive's
+// inertia, M = J (belt / r)^2 = 1e-5 (4 / 0.01)^2 = 1.6 kg at the cable: a
+// cable whose winding accelerates (l_ddot < 0) gets M |l_ddot| more, one
+// whose winding decelerates less; a Reset or an inertia of 0 drops it.
+TEST(CableLoop, TheReferenceAccelerationIsFedThroughTheDriveInertia) {
+  Parameters p = FactoryParameters(testing::kElbow);
+  p.feedforward.drive_inertia_kg_m2 = 1e-5f;
+  ASSERT_EQ(Validate(p), ParamError::kOk);
+  ASSERT_FLOAT_EQ(p.actuation.belt_ratio, 4.0f);
+  ASSERT_FLOAT_EQ(p.actuation.drum_radius_mm, 10.0f);
+  CableLoop loop(p);
+  const CableVector<float> still = V({0.0f, 0.0f});
+  const CableVector<float> ref = V({100.0f, 50.0f});
+  const CableVector<float> ff = V({30.0f, 30.0f});
+  loop.set_reference_acceleration(V({-1000.0f, 2000.0f}));  // mm/s^2
+  CableLoopOutput out =
+      loop.Position(ref, still, ref, still, ff, NoNullSpace(2), 1e-3f);
+  EXPECT_NEAR(out.tension(0), 30.0f + 1.6f, 1e-4f);
+  EXPECT_NEAR(out.tension(1), 30.0f - 3.2f, 1e-4f);
+  loop.Reset();
+  out = loop.Position(ref, still, ref, still, ff, NoNullSpace(2), 1e-3f);
+  EXPECT_NEAR(out.tension(0), 30.0f, 1e-4f);
+  p.feedforward.drive_inertia_kg_m2 = 0.0f;
+  CableLoop none(p);
+  none.set_reference_acceleration(V({-1000.0f, 2000.0f}));
+  out = none.Position(ref, still, ref, still, ff, NoNullSpace(2), 1e-3f);
+  EXPECT_NEAR(out.tension(1), 30.0f, 1e-4f);
+}
+
 // 0x2084: the output moves by at most slew * dt per step from the last
 // one, toward what the PID asks; the first step after a Reset is not
 // limited; a slewed step counts as a clip (no wind-up, tension_limited).

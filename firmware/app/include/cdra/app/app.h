@@ -92,6 +92,9 @@ class App : public canopen::NodeListener {
     Body body_;
   };
 
+  // RPDO4 (0-based 3): the joint velocity setpoints.
+  static constexpr size_t kJointRatePdo = 3;
+  void WriteLoopPeriods();
   void ControlStep(uint64_t now_us, uint32_t period_us);
   void Housekeeping(uint64_t now_us, uint32_t period_us);
 
@@ -137,6 +140,7 @@ class App : public canopen::NodeListener {
   SafetyMonitor safety_;
   ParamError param_error_ = ParamError::kModule;
   bool heartbeat_fault_ = false;  // lost, with 0x6007 = 1 (a fault)
+  bool joint_rates_fresh_ = false;  // 0x2120 written since the last setpoint
   bool started_ = false;
   int control_task_id_ = 0;
   uint32_t control_overruns_ = 0;  // the control task's overruns seen so far

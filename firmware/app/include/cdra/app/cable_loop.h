@@ -41,6 +41,17 @@
 // not jerk the cables; a slewed output counts as a clip for the anti-windup
 // and for tension_limited.
 //
+// Acceleration feed-forward (0x2086): the motor's force is the cable's
+// tension plus the drive's inertia J (rotor, drum, pulleys at the motor
+// shaft) times its angular acceleration, so a reference that accelerates
+// the winding at w_ref_dot = -l_ref_ddot (from the module's acceleration map,
+// setpoint.h) needs M w_ref_dot more force, M = J (belt / r)^2 the drive's
+// mass seen at the cable (1.6 kg for the defaults), or the tension sags
+// (or peaks) by as much while the platform accelerates, and the position
+// loop's error pays for it. Every position cable and, under the hybrid law,
+// every force cable (its drum accelerates the same) gets M w_ref_dot on
+// top of its command; none in the pure tension mode (no reference).
+//
 // Hybrid (§5.3.1, eqs 5.1-5.2): the n position cables run the position PID
 // above with their optimal tensions fed forward, on the motion part of
 // their length error, (I - N) e, so that the stretch under the tensions is
@@ -76,8 +87,12 @@ class CableLoop {
   CableLoop() = default;
   explicit CableLoop(const Parameters& p);
 
-  // Clears the integrators (on enable, and on a change of mode).
+  // Clears the integrators (on enable, and on a change of mode), and the
+  // acceleration feed-forward.
   void Reset();
+  // The reference's cable accelerations (mm/s^2) for the next step's
+  // inertial feed-forward.
+  void set_reference_acceleration(const core::CableVector<float>& l_ddot);
   // Whether the module is taking up slack (only the motion part of the
   // length error pushes).
   void set_taking_up(bool taking_up) { taking_up_ = taking_up; }
@@ -129,15 +144,19 @@ class CableLoop {
                       float ref_wind, float feedforward, bool integral_in_push,
                       float dt, CableLoopOutput* out);
   // One cable's tension PI on setpoint sp (N), damping the winding rate
-  // wind - base_wind (mm/s).
+  // wind - base_wind (mm/s); inertial (N) the acceleration feed-forward.
   float TensionCable(int i, float sp, float measured, float wind,
-                     float base_wind, float dt, CableLoopOutput* out);
+                     float base_wind, float inertial, float dt,
+                     CableLoopOutput* out);
+  static float DriveMass(const Parameters& p);
 
   LoopParams gains_{};
   float max_speed_ = 0.0f;
   float min_tension_ = 0.0f;
   float max_tension_ = 0.0f;
   float slew_n_per_s_ = 0.0f;
+  float drive_mass_kg_ = 0.0f;           // M = J (belt / r)^2
+  float inertial_[kMaxCables] = {};      // N, M w_ref_dot per cable
   bool taking_up_ = false;
   core::CableMask position_mask_ = 0;     // the last step's position cables
   bool slew_primed_ = false;              // last_position_ holds outputs

@@ -21,8 +21,9 @@ namespace od = canopen::od;
 inline constexpr float kLengthUnitMm = 0.01f;
 inline constexpr float kTensionUnitN = 0.01f;
 inline constexpr float kAngleUnitRad = 1e-4f;
+inline constexpr float kAngleRateUnitRadS = 1e-4f;
 
-// The configuration objects 0x2000-0x2084 (read by ReadParameters) and the
+// The configuration objects 0x2000-0x2086 (read by ReadParameters) and the
 // home, 0x2090, 0x2091, 0x2093 (homing.h): refused (SDO 0x08000022) while
 // the drives are on, applied when written.
 bool IsConfigurationIndex(uint16_t index);
@@ -34,6 +35,8 @@ void WriteModule(const ModuleParams& module, const GeometryParams& geometry,
                  od::Storage* v);
 
 core::JointVector<float> JointSetpoint(const od::Storage& v, int dof);
+// 0x2120: the joint rates at the joint setpoint (rad/s).
+core::JointVector<float> JointRateSetpoint(const od::Storage& v, int dof);
 core::CableVector<float> LengthSetpoint(const od::Storage& v, int cables);
 core::CableVector<float> TensionSetpoint(const od::Storage& v, int cables);
 

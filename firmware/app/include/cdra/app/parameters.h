@@ -153,6 +153,13 @@ struct OutputParams {
   float tension_slew_n_per_s;
 };
 
+// 0x2086: the drive's inertia (rotor, drum and pulleys at the motor shaft,
+// kg m^2), through which the cable loops feed the reference's cable
+// acceleration forward (cable_loop.h); 0: no acceleration term.
+struct FeedForwardParams {
+  float drive_inertia_kg_m2;
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -166,6 +173,7 @@ struct Parameters {
   FaultThresholdParams faults;
   TakeUpParams take_up;
   OutputParams output;
+  FeedForwardParams feedforward;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -197,6 +205,7 @@ enum class ParamError : uint8_t {
   kTakeUp,  // not low-tension fraction < taut fraction <= 1, a rest speed
             // <= 0, or not 0 <= hold time < timeout
   kOutput,  // a negative or non-finite slew limit
+  kFeedForward,  // a negative or non-finite drive inertia
 };
 
 const char* ToString(ParamError e);

@@ -9,6 +9,21 @@
 // that velocity: a joint-rate limit, and the actuation unit's spooling
 // speed (§5.2.1) on every cable, enforced by shortening the whole step so
 // that the reference stays on the path (the same pose, only later).
+//
+// A joint target that comes with joint rates (0x2120, RPDO4: a host
+// streaming a trajectory) is approached instead by a cubic Hermite segment
+// over one interpolation period, from the reference's present angles and
+// rates to the target's: position and velocity are continuous across
+// SYNCs, so the reference has a velocity and an acceleration all along, and
+// the cable loops get both fed forward: the rates L_dot = J_// omega and the
+// accelerations L_ddot = J_// omega_dot + J_//_dot omega from the module's
+// velocity and acceleration maps (§3.2.2-3.3.3, core/joint_rates.h), not
+// from differences of the reference. The same two limits apply, by slowing
+// the segment's time (the path is kept). A segment that runs out before the
+// next target (a late SYNC) goes on at the target's rates for at most one
+// more period, then returns to the target as a plain setpoint would. A
+// target without rates is today's linear approach (rates by difference, no
+// acceleration), so a host that sends no velocity sees no change.
 #ifndef CDRA_APP_SETPOINT_H_
 #define CDRA_APP_SETPOINT_H_
 
@@ -49,6 +64,11 @@ class SetpointGenerator {
   // item), or if the module is not tension-closed there (§4.3.3): cables
   // cannot hold that pose, and the platform would collapse into another.
   SetpointResult SetJointTarget(const core::JointVector<float>& q, int* joint);
+  // The same with the joint rates q_dot (rad/s) at the target: a Hermite
+  // segment. Rates are clamped to the joint-rate limit.
+  SetpointResult SetJointTarget(const core::JointVector<float>& q,
+                                const core::JointVector<float>& q_dot,
+                                int* joint);
   // SetJointTarget's checks alone, changing nothing.
   SetpointResult CheckJointTarget(const core::JointVector<float>& q,
                                   int* joint) const;
@@ -69,6 +89,10 @@ class SetpointGenerator {
   const core::JointVector<float>& joint_target() const { return q_target_; }
   const core::CableVector<float>& lengths() const { return l_; }
   const core::CableVector<float>& rates() const { return l_rate_; }
+  // The reference's cable accelerations (mm/s^2): 0 but on Hermite segments.
+  const core::CableVector<float>& accelerations() const { return l_accel_; }
+  // The reference's joint rates (rad/s).
+  const core::JointVector<float>& joint_rates() const { return q_dot_; }
   // Whether the reference has reached the target.
   bool at_target() const { return at_target_; }
   // Whether the last step was shortened by a rate limit.
@@ -81,7 +105,15 @@ class SetpointGenerator {
   // The joint difference to go.
   core::JointVector<float> JointError() const;
   void StepJoints(float dt);
+  void StepHermite(float dt);
   void StepLengths(float dt);
+  // The Hermite segment at time tau (s) from its start: angles, rates,
+  // accelerations (d/dtau).
+  void Segment(float tau, core::JointVector<float>* q,
+               core::JointVector<float>* q_dot,
+               core::JointVector<float>* q_ddot) const;
+  // Ends the Hermite segment: the rest is a linear approach to the target.
+  void LeaveSegment();
 
   core::ModuleGeometry<float> geometry_;
   Limits limits_;
@@ -93,6 +125,18 @@ class SetpointGenerator {
   core::CableVector<float> l_target_;
   core::CableVector<float> l_speed_;  // interpolation velocity, mode -2
   core::CableVector<float> l_rate_;
+  core::CableVector<float> l_accel_;
+  core::JointVector<float> q_dot_;  // the reference's joint rates
+  // The Hermite segment: start angles and rates, the way to the target
+  // (phi wrapped), end rates; tau_ the time into it.
+  bool hermite_ = false;
+  core::JointVector<float> seg_q0_;
+  core::JointVector<float> seg_v0_;
+  core::JointVector<float> seg_dq_;
+  core::JointVector<float> seg_v1_;
+  float seg_t_ = 0.0f;
+  float tau_ = 0.0f;
+  float scale_ = 1.0f;  // the last step's segment time per real time
   bool at_target_ = true;
   bool limited_ = false;
 };

@@ -1,0 +1,283 @@
+"""The whole arm to a tool pose over the bus: `move_arm`, what `cdra move-arm` and `ArmBus.move_to` run.
+
+The core's IK (3.36-3.43) gives the goal posture; `cdra.arm_path` joins the modules' present
+posture to it by one joint-space path, timed for the slowest joint or cable; the path is checked
+at every sample before anything moves; then every SYNC the three modules get their point of the
+path, with its joint rates (RPDO4) unless `feedforward=False` (docs/motion.md).
+
+>>> import cdra.bus
+>>> with cdra.bus.connect() as bus:  # doctest: +SKIP
+...     result = bus.move_to(pose)      # 4x4 T_OF, mm
+...     result.tool_error_mm            # 0.4
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from cdra.arm import MODULE_NAMES, Arm
+from cdra.arm_path import (
+    DEFAULT_CABLE_SPEED,
+    DEFAULT_JOINT_RATE,
+    ArmPath,
+    Joints,
+    first_infeasible,
+    plan_arm_path,
+)
+from cdra.bus.drive import CW_ENABLE_OPERATION, DriveState
+from cdra.bus.errors import ParameterError, RuntimeFault
+from cdra.bus.motion import JOINT_MODE
+
+if TYPE_CHECKING:
+    from cdra.bus.connection import ArmBus
+    from cdra.bus.node import ModuleNode, RpdoSender
+
+PROGRESS_PERIOD_S = 0.05  # on_progress calls, about 20 per second
+ARRIVAL_MARKS = (0.05, 0.95)  # the fractions of its way at which a module counts as started, ended
+
+
+@dataclass(frozen=True)
+class ArmMoveResult:
+    """Where the arm ended, by the modules' own reports (TPDO1), and how the move went."""
+
+    target: dict[str, list[float]]  # rad: the goal posture (the IK's)
+    joints: dict[str, list[float]]  # rad: as the modules report them at the end
+    tool_error_mm: float  # |p_tool(joints) - p_tool(target)|, the tool position error
+    duration_s: float  # of the planned path
+    time_s: float  # from the first setpoint to the arrival of the last module
+    tracking_error: dict[str, float]  # rad: max |reported - planned| during the path, per module
+    started: dict[str, float | None] = field(default_factory=dict)  # s: 5 % of its way (None: no way)
+    ended: dict[str, float | None] = field(default_factory=dict)  # s: 95 % of its way
+    feedforward: bool = True
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "joints": self.joints,
+            "target": self.target,
+            "tool_error_mm": self.tool_error_mm,
+            "duration_s": self.duration_s,
+            "time_s": self.time_s,
+            "tracking_error": self.tracking_error,
+            "started": self.started,
+            "ended": self.ended,
+            "feedforward": self.feedforward,
+        }
+
+
+def goal_posture(arm: Arm, target: npt.ArrayLike | Mapping[str, Any], theta_os2: float | None = None) -> Joints:
+    """The goal posture: the IK of a tool pose (4x4 or 12 numbers), or per-module joint angles as given.
+
+    ParameterError if the pose has no feasible IK (the IK's reasons).
+    """
+    if isinstance(target, Mapping):
+        return {n: arm.module(n).angles(target[n]) for n in MODULE_NAMES}
+    try:
+        solution = arm.ik(target, theta_os2=theta_os2)
+    except ValueError as e:
+        raise ParameterError(f"target pose: {e}") from None
+    if not solution.feasible:
+        raise ParameterError(f"target pose: no feasible posture ({'; '.join(solution.reasons)})")
+    return {n: np.asarray(solution.joints[n], dtype=np.float64) for n in MODULE_NAMES}
+
+
+def _start_posture(node: ModuleNode, dof: int) -> list[float]:
+    """Where the module's reference is: its held setpoint after a quick stop, else its measured angles."""
+    od = node.od
+    angles = [node.get(od["Joint angle"][k + 1]) for k in range(dof)]
+    if node.resumes_hold():
+        return [node.get(od["Joint angle setpoint"][k + 1]) for k in range(dof)]
+    return angles
+
+
+class _Streamer:
+    """The SYNC hook: before each SYNC, every module's point of the path one period ahead.
+
+    A synchronous RPDO is applied at the next SYNC and reached one period later, so the setpoint
+    sent before the k-th SYNC of the move is q((k + 1) T): the reference is at q(t) at t.
+    """
+
+    def __init__(self, path: ArmPath, senders: dict[str, RpdoSender], period: float, feedforward: bool) -> None:
+        self.path = path
+        self.senders = senders
+        self.period = period
+        self.feedforward = feedforward
+        self.k: int | None = None  # SYNCs since the move started; None: holding the start
+        self.t0: float | None = None  # time.monotonic() of the move's first SYNC
+        self._lock = threading.Lock()
+
+    def go(self) -> None:
+        with self._lock:
+            self.k = 0
+
+    def __call__(self) -> None:
+        with self._lock:
+            if self.k is None:
+                t = 0.0
+            else:
+                if self.k == 0:
+                    self.t0 = time.monotonic()
+                self.k += 1
+                t = self.k * self.period
+        q, v = self.path.at(t)
+        for name, sender in self.senders.items():
+            sender.set(CW_ENABLE_OPERATION, [float(x) for x in q[name]])
+            sender.set_rates([float(x) for x in v[name]] if self.feedforward and self.k is not None else None)
+            sender()
+
+
+def _joint_error(path: ArmPath, name: str, measured: list[float], planned: npt.ArrayLike) -> float:
+    d = np.asarray(measured[: len(path.delta[name])], dtype=np.float64) - np.asarray(planned, dtype=np.float64)
+    if len(d) == 3:  # phi wraps
+        d[0] = math.remainder(d[0], 2 * math.pi)
+    return float(np.max(np.abs(d)))
+
+
+def _progress(path: ArmPath, name: str, measured: list[float]) -> float | None:
+    """How far along its way (0 start, 1 goal) the module is, by projection on the way."""
+    way = path.delta[name]
+    norm = float(way @ way)
+    if norm < 1e-12:
+        return None
+    d = np.asarray(measured[: len(way)], dtype=np.float64) - path.start[name]
+    if len(d) == 3:
+        d[0] = math.remainder(d[0], 2 * math.pi)
+    return float(d @ way) / norm
+
+
+def _tool_position(arm: Arm, joints: Mapping[str, Any]) -> npt.NDArray[np.float64]:
+    return np.asarray(arm.tool_pose(joints), dtype=np.float64)[:3, 3]
+
+
+def move_arm(
+    bus: ArmBus,
+    target: npt.ArrayLike | Mapping[str, Any],
+    *,
+    arm: Arm | None = None,
+    theta_os2: float | None = None,
+    joint_rate: float = DEFAULT_JOINT_RATE,
+    cable_speed: float = DEFAULT_CABLE_SPEED,
+    tolerance: float = 0.005,
+    timeout: float = 10.0,
+    feedforward: bool = True,
+    sync_period: float | None = None,
+    on_progress: Callable[[float, float], None] | None = None,
+) -> ArmMoveResult:
+    """Moves all three modules together to a tool pose (or a posture) and returns where they ended.
+
+    target: T_OF (4x4 or 12 numbers, mm) for the core's IK, or {"shoulder": [3], "elbow": [1],
+    "wrist": [3]} joint angles (rad). The path starts where the modules are (their held setpoints
+    after a quick stop), keeps every joint within `joint_rate` (rad/s) and every cable within
+    `cable_speed` (mm/s), and is refused before anything moves (ParameterError naming the first
+    infeasible sample) if it leaves a joint limit or the tension closure anywhere. Streamed at the
+    SYNC rate with the joint rates fed forward (RPDO4) unless `feedforward` is False, then held
+    until every module is within `tolerance` (rad) of the goal. `on_progress(fraction, error_mm)`:
+    the fraction of the path's time and the tool position's distance from the target, by the
+    modules' reports. The modules stay enabled, holding the goal (as after `move_node`).
+    RuntimeFault if a module faults or does not arrive `timeout` s after the path's end.
+    """
+    arm = arm or Arm.load()
+    goal = goal_posture(arm, target, theta_os2)
+    nodes = {name: bus.node(name, check=True) for name in MODULE_NAMES}
+    start = {n: np.asarray(_start_posture(nodes[n], arm.module(n).dof), dtype=np.float64) for n in MODULE_NAMES}
+    path = plan_arm_path(arm, start, goal, joint_rate=joint_rate, cable_speed=cable_speed)
+    bad = first_infeasible(arm, path.samples())
+    if bad is not None:  # before any command to a node
+        raise ParameterError(f"path refused, nothing moved: {bad}")
+    for node in nodes.values():
+        node.fault_reset()
+        node.nmt("start")
+        node.set_raw(node.od["Modes of operation"], JOINT_MODE)
+    period = sync_period or bus.settings.sync_period_s
+    senders = {n: nodes[n].rpdo_sender() for n in MODULE_NAMES}
+    streamer = _Streamer(path, senders, period, feedforward)
+    for name, node in nodes.items():
+        for k, angle in enumerate(start[name]):  # hold where it is until the path starts
+            node.set(node.od["Joint angle setpoint"][k + 1], float(angle))
+        senders[name].set(CW_ENABLE_OPERATION, [float(x) for x in start[name]])
+        node.enable()
+    bus.sync.add_hook(streamer)
+    bus.sync.start(period)
+    try:
+        for node in nodes.values():
+            node.wait_telemetry(max(1.0, 50 * period))
+        return _follow(bus, arm, nodes, path, streamer, goal, tolerance, timeout, feedforward, on_progress)
+    finally:
+        bus.sync.stop()
+        bus.sync.remove_hook(streamer)
+
+
+def _follow(
+    bus: ArmBus,
+    arm: Arm,
+    nodes: dict[str, ModuleNode],
+    path: ArmPath,
+    streamer: _Streamer,
+    goal: Joints,
+    tolerance: float,
+    timeout: float,
+    feedforward: bool,
+    on_progress: Callable[[float, float], None] | None,
+) -> ArmMoveResult:
+    """Runs the path and watches the modules' reports until they are all at the goal."""
+    target_p = _tool_position(arm, goal)
+    tracking = dict.fromkeys(MODULE_NAMES, 0.0)
+    marks: dict[str, list[float | None]] = {n: [None, None] for n in MODULE_NAMES}
+    streamer.go()
+    begun = time.monotonic()
+    last_shown = 0.0
+    while True:
+        now = time.monotonic()
+        t0 = streamer.t0 if streamer.t0 is not None else now
+        t = now - t0
+        joints: dict[str, list[float]] = {}
+        for name, node in nodes.items():
+            tele = node.telemetry()
+            if tele.state in (DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE):
+                raise RuntimeFault(f"{name}: {node.fault_text()} during the move")
+            joints[name] = tele.joints[: arm.module(name).dof]
+        planned, _ = path.at(t)
+        for name in MODULE_NAMES:
+            if len(joints[name]) < arm.module(name).dof:
+                continue
+            if t <= path.duration:
+                tracking[name] = max(tracking[name], _joint_error(path, name, joints[name], planned[name]))
+            fraction = _progress(path, name, joints[name])
+            for i, mark in enumerate(ARRIVAL_MARKS):
+                if fraction is not None and marks[name][i] is None and fraction >= mark:
+                    marks[name][i] = t
+        complete = all(len(joints[n]) == arm.module(n).dof for n in MODULE_NAMES)
+        errors = [_joint_error(path, n, joints[n], goal[n]) if complete else math.inf for n in MODULE_NAMES]
+        if on_progress is not None and now - last_shown >= PROGRESS_PERIOD_S and complete:
+            last_shown = now
+            error_mm = float(np.linalg.norm(_tool_position(arm, joints) - target_p))
+            on_progress(min(1.0, t / path.duration) if path.duration > 0 else 1.0, error_mm)
+        if t >= path.duration and max(errors) <= tolerance:
+            break
+        if t > path.duration + timeout or now - begun > path.duration + timeout + 5.0:
+            worst = MODULE_NAMES[int(np.argmax(errors))]
+            raise RuntimeFault(
+                f"{worst}: not within {tolerance:g} rad of the goal {timeout:g} s after the path "
+                f"(error {max(errors):.4f} rad)"
+            )
+        bus.check()
+        time.sleep(streamer.period)
+    final = {n: [float(x) for x in joints[n]] for n in MODULE_NAMES}
+    return ArmMoveResult(
+        target={n: [float(x) for x in goal[n]] for n in MODULE_NAMES},
+        joints=final,
+        tool_error_mm=float(np.linalg.norm(_tool_position(arm, final) - target_p)),
+        duration_s=path.duration,
+        time_s=t,
+        tracking_error=tracking,
+        started={n: marks[n][0] for n in MODULE_NAMES},
+        ended={n: marks[n][1] for n in MODULE_NAMES},
+        feedforward=feedforward,
+    )
