@@ -17,6 +17,7 @@ test) of every module at every sample.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -33,6 +34,7 @@ PEAK_RATE = 1.875  # max of ds/du for the quintic s(u) = 10 u^3 - 15 u^4 + 6 u^5
 DEFAULT_JOINT_RATE = 0.5  # rad/s, as `cdra move`; the firmware limits the reference to 1 rad/s
 DEFAULT_CABLE_SPEED = 240.0  # mm/s: 80 % of the unit's 300 mm/s (0x2030 sub 4), room for the loops
 SAMPLE_STEP = 0.01  # rad: the largest joint step between two checked samples
+UNTILTED = 1e-3  # rad: a theta this small leaves phi undefined (the firmware's kUntilted)
 FULL_CIRCLE = 2 * math.pi - 1e-3  # a phi range this wide wraps (the firmware's rule, setpoint.cc)
 
 
@@ -117,7 +119,7 @@ def _cable_reach(arm: Arm, path: ArmPath) -> float:
     postures = path.samples()
     count = len(postures) - 1
     worst = 0.0
-    for a, b in zip(postures, postures[1:], strict=False):
+    for a, b in itertools.pairwise(postures):
         for n in MODULE_NAMES:
             m = arm.module(n)
             dl = np.abs(m.lengths(b[n]) - m.lengths(a[n])) * count
@@ -142,7 +144,12 @@ def plan_arm_path(
     """
     if not (joint_rate > 0 and cable_speed > 0):
         raise ValueError("joint rate and cable speed limits must be positive")
-    a = {n: np.asarray(start[n], dtype=np.float64) for n in MODULE_NAMES}
+    a = {n: np.asarray(start[n], dtype=np.float64).copy() for n in MODULE_NAMES}
+    for n in MODULE_NAMES:
+        # Untilted (R = Rz(sigma), 3.23), a spherical module has no phi of its own: the goal's
+        # makes the path a straight tilt, as the firmware's reference does (setpoint.h).
+        if arm.module(n).dof == 3 and abs(a[n][1]) < UNTILTED:
+            a[n][0] = float(np.asarray(goal[n], dtype=np.float64)[0])
     delta = {n: _way(arm, n, a[n], np.asarray(goal[n], dtype=np.float64)) for n in MODULE_NAMES}
     unit = ArmPath(arm, a, delta, 1.0)
     reach = max(float(np.max(np.abs(d))) for d in delta.values())
@@ -183,5 +190,6 @@ def first_infeasible(arm: Arm, samples: Sequence[Mapping[str, npt.ArrayLike]]) -
     for k, joints in enumerate(samples):
         reason = posture_issue(arm, joints)
         if reason is not None:
-            return Infeasible(k, len(samples), {n: np.asarray(joints[n], dtype=np.float64) for n in MODULE_NAMES}, reason)
+            posture = {n: np.asarray(joints[n], dtype=np.float64) for n in MODULE_NAMES}
+            return Infeasible(k, len(samples), posture, reason)
     return None

@@ -41,8 +41,8 @@ JointVector<T> At(const Motion& m, double t) {
   return (m.q0 + m.q1 * t + m.q2 * (t * t / 2)).cast<T>();
 }
 
-CableVector<double> LengthsAt(const ModuleGeometry<double>& g,
-                              const Motion& m, double t) {
+CableVector<double> LengthsAt(const ModuleGeometry<double>& g, const Motion& m,
+                              double t) {
   return CableLengths(g, ModuleRotation(g, At<double>(m, t)));
 }
 
@@ -90,8 +90,7 @@ TEST_P(JointRates, FloatAgreesWithDouble) {
   const CableState<double> s = ComputeCables(g_, ModuleRotation(g_, q));
   const CableVector<float> af = JointCableAccelerations(
       gf, sf, qf, qdf, JointVector<float>(m_.q2.cast<float>()));
-  const CableVector<double> a =
-      JointCableAccelerations(g_, s, q, qd, m_.q2);
+  const CableVector<double> a = JointCableAccelerations(g_, s, q, qd, m_.q2);
   for (int i = 0; i < g_.cables(); ++i) {
     EXPECT_NEAR(af(i), a(i), 1e-3 * (1.0 + std::abs(a(i))));
   }
@@ -110,9 +109,9 @@ TEST_P(JointRates, JetDerivativeOfTheRateMapIsTheAccelerationMap) {
   const CableVector<Jet> l_dot =
       JointCableRates(gj, ComputeCables(gj, ModuleRotation(gj, q)), q, qd);
   const JointVector<double> qv = At<double>(m_, t_);
-  const CableVector<double> l_ddot = JointCableAccelerations(
-      g_, ComputeCables(g_, ModuleRotation(g_, qv)), qv,
-      JointVector<double>(m_.q1 + m_.q2 * t_), m_.q2);
+  const CableVector<double> l_ddot =
+      JointCableAccelerations(g_, ComputeCables(g_, ModuleRotation(g_, qv)), qv,
+                              JointVector<double>(m_.q1 + m_.q2 * t_), m_.q2);
   for (int i = 0; i < g_.cables(); ++i) {
     EXPECT_NEAR(l_dot(i).v(0), l_ddot(i), 1e-9 * (1.0 + std::abs(l_ddot(i))));
   }

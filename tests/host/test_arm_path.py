@@ -14,6 +14,7 @@ from cdra.arm import MODULE_NAMES
 from cdra.arm_path import arm_joints, first_infeasible, flat, plan_arm_path, posture_issue
 
 HOME = [0.0] * 7
+TILTED = [0.1, 0.2, 0.05, 0.1, -0.2, 0.1, 0.0]
 GOAL = [0.6, 0.8, -0.3, 1.2, -0.5, 0.4, 0.2]
 NOT_CLOSED_SHOULDER = [-1.38, 1.19, 1.51, 0.0, 0.0, 0.0, 0.0]  # within the limits, not tension-closed
 
@@ -23,25 +24,34 @@ def _rates(path: cdra.arm_path.ArmPath, count: int = 2001) -> tuple[np.ndarray, 
     times = np.linspace(0.0, path.duration, count)
     joints = [path.at(float(t)) for t in times]
     joint_rates = np.array([flat(v) for _, v in joints])
-    lengths = np.array(
-        [np.concatenate([path.arm.module(n).lengths(q[n]) for n in MODULE_NAMES]) for q, _ in joints]
-    )
+    lengths = np.array([np.concatenate([path.arm.module(n).lengths(q[n]) for n in MODULE_NAMES]) for q, _ in joints])
     cable_rates = np.diff(lengths, axis=0) / np.diff(times)[:, None]
     return joint_rates, cable_rates
 
 
 def test_all_joints_start_and_end_together_at_rest(arm: cdra.Arm) -> None:
-    path = plan_arm_path(arm, arm_joints(arm, HOME), arm_joints(arm, GOAL))
+    path = plan_arm_path(arm, arm_joints(arm, TILTED), arm_joints(arm, GOAL))
     q0, v0 = path.at(0.0)
     q1, v1 = path.at(path.duration)
-    assert flat(q0) == pytest.approx(HOME, abs=1e-12)
+    assert flat(q0) == pytest.approx(TILTED, abs=1e-12)
     assert flat(q1) == pytest.approx(GOAL, abs=1e-12)
     assert flat(v0) == pytest.approx([0.0] * 7, abs=1e-12)
     assert flat(v1) == pytest.approx([0.0] * 7, abs=1e-12)
     # One time scaling: at any time every joint has covered the same fraction of its way.
     q, _ = path.at(0.3 * path.duration)
-    fractions = [x / g for x, g in zip(flat(q), GOAL, strict=True) if g != 0]
+    fractions = [(x - a) / (g - a) for x, a, g in zip(flat(q), TILTED, GOAL, strict=True) if g != a]
     assert max(fractions) - min(fractions) < 1e-12
+
+
+def test_an_untilted_module_takes_the_goals_phi(arm: cdra.Arm) -> None:
+    """At theta = 0 a spherical module's phi is arbitrary (R = Rz(sigma), 3.23): the path tilts
+    straight from the same orientation, as the firmware's reference does."""
+    start = [2.5, 0.0, 0.3, 0.0, -1.0, 0.0, 0.0]
+    path = plan_arm_path(arm, arm_joints(arm, start), arm_joints(arm, GOAL))
+    assert path.start["shoulder"][0] == GOAL[0] and path.start["wrist"][0] == GOAL[4]
+    for name in ("shoulder", "wrist"):
+        m = arm.module(name)
+        assert np.allclose(m.rotation(path.start[name]), m.rotation(arm_joints(arm, start)[name]), atol=1e-12)
 
 
 def test_the_joint_rate_limit_sets_the_duration_of_a_long_move(arm: cdra.Arm) -> None:

@@ -263,8 +263,8 @@ void App::ApplyJointSetpoint() {
   const bool with_rates = joint_rates_fresh_;
   joint_rates_fresh_ = false;
   int joint = -1;
-  switch (controller_.SetJointTarget(q, &joint,
-                                     with_rates ? &q_dot : nullptr)) {
+  switch (
+      controller_.SetJointTarget(q, &joint, with_rates ? &q_dot : nullptr)) {
     case SetpointResult::kAccepted:
       node_.ClearError(kEmcySetpointRejected);
       return;

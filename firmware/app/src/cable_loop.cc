@@ -72,8 +72,8 @@ float CableLoop::PositionCable(int i, float e, float e_integrated, float wind,
   if (governed) push = 0.0f;
   out->speed_limited = out->speed_limited || governed;
   const float t_ff = core::Clamp(feedforward, min_tension_, max_tension_);
-  const float t_wanted = t_ff + push + gains_.position_kd * (ref_wind - wind) +
-                         inertial_[i];
+  const float t_wanted =
+      t_ff + push + gains_.position_kd * (ref_wind - wind) + inertial_[i];
   const float t =
       Slew(i, core::Clamp(t_wanted, min_tension_, max_tension_), dt);
   out->tension_limited = out->tension_limited || t != t_wanted;
@@ -134,8 +134,8 @@ CableLoopOutput CableLoop::Tension(const core::CableVector<float>& tension,
   CableLoopOutput out;
   out.tension.resize(m);
   for (int i = 0; i < m; ++i) {
-    out.tension(i) =
-        TensionCable(i, setpoint(i), tension(i), -rate(i), 0.0f, 0.0f, dt, &out);
+    out.tension(i) = TensionCable(i, setpoint(i), tension(i), -rate(i), 0.0f,
+                                  0.0f, dt, &out);
   }
   position_mask_ = 0;
   return out;

@@ -103,10 +103,18 @@ bool SetpointGenerator::CheckLengthTarget(
   return true;
 }
 
+void SetpointGenerator::AdoptTiltDirection(const core::JointVector<float>& q) {
+  if (geometry_.type == core::JointType::kSpherical &&
+      std::fabs(q_(1)) < kUntilted) {
+    q_(0) = q(0);
+  }
+}
+
 SetpointResult SetpointGenerator::SetJointTarget(
     const core::JointVector<float>& q, int* joint) {
   const SetpointResult checked = CheckJointTarget(q, joint);
   if (checked != SetpointResult::kAccepted) return checked;
+  AdoptTiltDirection(q);
   q_target_ = q;
   LeaveSegment();
   at_target_ = false;
@@ -120,15 +128,18 @@ SetpointResult SetpointGenerator::SetJointTarget(
   if (checked != SetpointResult::kAccepted) return checked;
   const int n = geometry_.dof();
   if (q_dot.size() != n) return SetJointTarget(q, joint);
+  AdoptTiltDirection(q);
   q_target_ = q;
   const float rate = limits_.max_joint_rate_rad_s;
   seg_q0_ = q_;
   seg_v0_ = q_dot_.size() == n ? q_dot_ : core::JointVector<float>::Zero(n);
+  // The host's previous rates: the last segment's end rates if it was one.
+  seg_host_v0_ = hermite_ && seg_v1_.size() == n ? seg_v1_ : seg_v0_;
   seg_dq_ = JointError();
   seg_v1_.resize(n);
   for (int k = 0; k < n; ++k) {
-    seg_v1_(k) = std::isfinite(q_dot(k)) ? core::Clamp(q_dot(k), -rate, rate)
-                                         : 0.0f;
+    seg_v1_(k) =
+        std::isfinite(q_dot(k)) ? core::Clamp(q_dot(k), -rate, rate) : 0.0f;
   }
   seg_t_ = limits_.interpolation_s;
   tau_ = 0.0f;
@@ -170,8 +181,8 @@ void SetpointGenerator::Segment(float tau, core::JointVector<float>* q,
   const float dd10 = 6.0f * u - 4.0f, dd11 = 6.0f * u - 2.0f;
   *q = seg_q0_ + h01 * seg_dq_ + t * (h10 * seg_v0_ + h11 * seg_v1_);
   *q_dot = (d01 / t) * seg_dq_ + d10 * seg_v0_ + d11 * seg_v1_;
-  *q_ddot = (dd01 / (t * t)) * seg_dq_ + (dd10 / t) * seg_v0_ +
-            (dd11 / t) * seg_v1_;
+  *q_ddot =
+      (dd01 / (t * t)) * seg_dq_ + (dd10 / t) * seg_v0_ + (dd11 / t) * seg_v1_;
 }
 
 bool SetpointGenerator::SetLengthTarget(const core::CableVector<float>& l) {
@@ -285,10 +296,24 @@ void SetpointGenerator::StepHermite(float dt) {
   if (PhiWraps() && std::fabs(q(0)) > core::Pi<float>()) {
     q(0) = core::WrapAngle(q(0));
   }
+  // Fed forward: the host's rates, linear over the segment, and their
+  // slope; not the cubic's own derivatives, which a SYNC that comes early
+  // or late bends (the segment's time counts the node's 0x1006, the host's
+  // setpoints the SYNCs), and whose acceleration would carry that bend,
+  // amplified by 1 / T^2, through the drive's inertia.
+  core::JointVector<float> v_ff = seg_v1_, a_ff = q_ddot;
+  a_ff.setZero();
+  if (!arrived && tau_ < seg_t_) {
+    const float u = tau_ / seg_t_;
+    v_ff = seg_host_v0_ + u * (seg_v1_ - seg_host_v0_);
+    a_ff = (seg_v1_ - seg_host_v0_) * (scale * scale / seg_t_);
+  }
+  v_ff *= scale;
+  if (arrived) v_ff.setZero();
   const core::CableState<float> cables =
       core::ComputeCables(geometry_, core::ModuleRotation(geometry_, q));
-  l_rate_ = core::JointCableRates(geometry_, cables, q, q_dot);
-  l_accel_ = core::JointCableAccelerations(geometry_, cables, q, q_dot, q_ddot);
+  l_rate_ = core::JointCableRates(geometry_, cables, q, v_ff);
+  l_accel_ = core::JointCableAccelerations(geometry_, cables, q, v_ff, a_ff);
   q_dot_ = q_dot;
   q_ = q;
   l_ = cables.length;

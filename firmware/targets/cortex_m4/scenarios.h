@@ -15,6 +15,7 @@
 #include "cdra/core/fk_result.h"
 #include "cdra/core/fk_revolute.h"
 #include "cdra/core/fk_tetrahedron.h"
+#include "cdra/core/joint_rates.h"
 #include "cdra/core/lie.h"
 #include "cdra/core/manipulability.h"
 #include "cdra/core/module.h"
@@ -351,8 +352,8 @@ void ArmIkOptimised(Outputs<T>& out) {
 
 // Velocity and acceleration maps (3.44-3.47, App. B) at the posed
 // configuration: spooling rates and accelerations of given module angular
-// velocities and accelerations, back to them, and the tool's spatial twist
-// and acceleration.
+// velocities and accelerations, back to them, the same from joint rates
+// (joint_rates.h), and the tool's spatial twist and acceleration.
 template <typename T>
 void VelocityMaps(Outputs<T>& out) {
   const ArmGeometry<T> arm = generated::PrototypeArm<T>();
@@ -371,6 +372,14 @@ void VelocityMaps(Outputs<T>& out) {
     l_ddot[k] = core::CableAccelerations(g, s, omega, omega_dot);
     out.PutAll(core::ModuleAngularVelocity(g, s, l_dot[k]));
     out.PutAll(core::ModuleAngularAcceleration(g, s, omega, l_ddot[k]));
+    // The same maps from joint rates (3.31, 3.33): what the setpoints feed.
+    const core::JointVector<T> q = core::ModuleJoints(g, rotation[k]);
+    const core::JointVector<T> q_dot =
+        core::JointVector<T>::Constant(g.dof(), T(0.2));
+    const core::JointVector<T> q_ddot =
+        core::JointVector<T>::Constant(g.dof(), T(-0.5));
+    out.PutAll(core::JointCableRates(g, s, q, q_dot));
+    out.PutAll(core::JointCableAccelerations(g, s, q, q_dot, q_ddot));
   }
   out.PutAll(core::ToolTwist(arm, rotation, l_dot));
   out.PutAll(core::ToolAcceleration(arm, rotation, l_dot, l_ddot));

@@ -32,7 +32,7 @@ from cdra.arm_path import (
     first_infeasible,
     plan_arm_path,
 )
-from cdra.bus.drive import CW_ENABLE_OPERATION, DriveState
+from cdra.bus.drive import CW_ENABLE_OPERATION, SW_TARGET_REACHED, DriveState
 from cdra.bus.errors import ParameterError, RuntimeFault
 from cdra.bus.motion import JOINT_MODE
 
@@ -53,7 +53,7 @@ class ArmMoveResult:
     tool_error_mm: float  # |p_tool(joints) - p_tool(target)|, the tool position error
     duration_s: float  # of the planned path
     time_s: float  # from the first setpoint to the arrival of the last module
-    tracking_error: dict[str, float]  # rad: max |reported - planned| during the path, per module
+    tracking_error: dict[str, float]  # rad: max rotation between reported and planned during the path
     started: dict[str, float | None] = field(default_factory=dict)  # s: 5 % of its way (None: no way)
     ended: dict[str, float | None] = field(default_factory=dict)  # s: 95 % of its way
     feedforward: bool = True
@@ -101,29 +101,34 @@ class _Streamer:
     """The SYNC hook: before each SYNC, every module's point of the path one period ahead.
 
     A synchronous RPDO is applied at the next SYNC and reached one period later, so the setpoint
-    sent before the k-th SYNC of the move is q((k + 1) T): the reference is at q(t) at t.
+    sent before the k-th SYNC of the move is q(k T): the reference is at q(t) at t. The path's
+    time counts SYNCs in the modules' own SYNC period T (0x1006), which is what their
+    interpolation assumes, however fast the host's clock runs against theirs.
     """
 
     def __init__(self, path: ArmPath, senders: dict[str, RpdoSender], period: float, feedforward: bool) -> None:
         self.path = path
         self.senders = senders
-        self.period = period
+        self.period = period  # s, the modules' SYNC period
         self.feedforward = feedforward
         self.k: int | None = None  # SYNCs since the move started; None: holding the start
-        self.t0: float | None = None  # time.monotonic() of the move's first SYNC
         self._lock = threading.Lock()
 
     def go(self) -> None:
         with self._lock:
             self.k = 0
 
+    @property
+    def elapsed(self) -> float:
+        """The path's time the modules' references have reached (s)."""
+        with self._lock:
+            return 0.0 if self.k is None else max(0, self.k - 1) * self.period
+
     def __call__(self) -> None:
         with self._lock:
             if self.k is None:
                 t = 0.0
             else:
-                if self.k == 0:
-                    self.t0 = time.monotonic()
                 self.k += 1
                 t = self.k * self.period
         q, v = self.path.at(t)
@@ -133,23 +138,22 @@ class _Streamer:
             sender()
 
 
-def _joint_error(path: ArmPath, name: str, measured: list[float], planned: npt.ArrayLike) -> float:
-    d = np.asarray(measured[: len(path.delta[name])], dtype=np.float64) - np.asarray(planned, dtype=np.float64)
-    if len(d) == 3:  # phi wraps
-        d[0] = math.remainder(d[0], 2 * math.pi)
-    return float(np.max(np.abs(d)))
+def _distance(arm: Arm, name: str, a: npt.ArrayLike, b: npt.ArrayLike) -> float:
+    """The angle (rad) of the rotation between two postures of a module. Not a difference of joint
+    angles: at theta = 0 a spherical module's phi is arbitrary (3.23), and the firmware's FK
+    reports any phi there, with sigma to match."""
+    m = arm.module(name)
+    r = m.rotation(np.asarray(a, dtype=np.float64)[: m.dof]).T @ m.rotation(np.asarray(b, dtype=np.float64)[: m.dof])
+    return math.acos(max(-1.0, min(1.0, (float(np.trace(r)) - 1.0) / 2.0)))
 
 
-def _progress(path: ArmPath, name: str, measured: list[float]) -> float | None:
-    """How far along its way (0 start, 1 goal) the module is, by projection on the way."""
-    way = path.delta[name]
-    norm = float(way @ way)
-    if norm < 1e-12:
+def _progress(arm: Arm, path: ArmPath, goal: Joints, name: str, measured: list[float]) -> float | None:
+    """How far along its way (0 start, 1 goal) the module is, by its distances to both ends."""
+    if _distance(arm, name, path.start[name], goal[name]) < 1e-6:
         return None
-    d = np.asarray(measured[: len(way)], dtype=np.float64) - path.start[name]
-    if len(d) == 3:
-        d[0] = math.remainder(d[0], 2 * math.pi)
-    return float(d @ way) / norm
+    gone = _distance(arm, name, path.start[name], measured)
+    rest = _distance(arm, name, measured, goal[name])
+    return gone / (gone + rest)
 
 
 def _tool_position(arm: Arm, joints: Mapping[str, Any]) -> npt.NDArray[np.float64]:
@@ -178,7 +182,8 @@ def move_arm(
     `cable_speed` (mm/s), and is refused before anything moves (ParameterError naming the first
     infeasible sample) if it leaves a joint limit or the tension closure anywhere. Streamed at the
     SYNC rate with the joint rates fed forward (RPDO4) unless `feedforward` is False, then held
-    until every module is within `tolerance` (rad) of the goal. `on_progress(fraction, error_mm)`:
+    until every module is within `tolerance` (rad, the angle of the rotation between its reported
+    and its goal orientation) of the goal. `on_progress(fraction, error_mm)`:
     the fraction of the path's time and the tool position's distance from the target, by the
     modules' reports. The modules stay enabled, holding the goal (as after `move_node`).
     RuntimeFault if a module faults or does not arrive `timeout` s after the path's end.
@@ -197,7 +202,7 @@ def move_arm(
         node.set_raw(node.od["Modes of operation"], JOINT_MODE)
     period = sync_period or bus.settings.sync_period_s
     senders = {n: nodes[n].rpdo_sender() for n in MODULE_NAMES}
-    streamer = _Streamer(path, senders, period, feedforward)
+    streamer = _Streamer(path, senders, bus.settings.sync_period_s, feedforward)
     for name, node in nodes.items():
         for k, angle in enumerate(start[name]):  # hold where it is until the path starts
             node.set(node.od["Joint angle setpoint"][k + 1], float(angle))
@@ -208,10 +213,25 @@ def move_arm(
     try:
         for node in nodes.values():
             node.wait_telemetry(max(1.0, 50 * period))
-        return _follow(bus, arm, nodes, path, streamer, goal, tolerance, timeout, feedforward, on_progress)
+        _wait_taut(nodes, timeout)
+        return _follow(bus, arm, nodes, path, streamer, goal, tolerance, timeout, period, on_progress)
     finally:
         bus.sync.stop()
         bus.sync.remove_hook(streamer)
+
+
+def _wait_taut(nodes: dict[str, ModuleNode], timeout: float) -> None:
+    """Waits until every module holds its start with its cables taut (statusword bit 10: an
+    enable in mode -1 first takes up slack, docs/conventions.md), so that the path starts for all
+    three at once and none begins it behind."""
+    end = time.monotonic() + timeout
+    while True:
+        waiting = [n for n, node in nodes.items() if not (node.telemetry().statusword or 0) & SW_TARGET_REACHED]
+        if not waiting:
+            return
+        if time.monotonic() > end:
+            raise RuntimeFault(f"{waiting[0]}: not holding its start (target reached) {timeout:g} s after the enable")
+        time.sleep(0.01)
 
 
 def _follow(
@@ -223,20 +243,19 @@ def _follow(
     goal: Joints,
     tolerance: float,
     timeout: float,
-    feedforward: bool,
+    poll: float,
     on_progress: Callable[[float, float], None] | None,
 ) -> ArmMoveResult:
-    """Runs the path and watches the modules' reports until they are all at the goal."""
+    """Runs the path and watches the modules' reports until they are all at the goal (every
+    `poll` s of the host's clock; times in the path's)."""
     target_p = _tool_position(arm, goal)
     tracking = dict.fromkeys(MODULE_NAMES, 0.0)
     marks: dict[str, list[float | None]] = {n: [None, None] for n in MODULE_NAMES}
     streamer.go()
-    begun = time.monotonic()
     last_shown = 0.0
     while True:
         now = time.monotonic()
-        t0 = streamer.t0 if streamer.t0 is not None else now
-        t = now - t0
+        t = streamer.elapsed
         joints: dict[str, list[float]] = {}
         for name, node in nodes.items():
             tele = node.telemetry()
@@ -248,27 +267,27 @@ def _follow(
             if len(joints[name]) < arm.module(name).dof:
                 continue
             if t <= path.duration:
-                tracking[name] = max(tracking[name], _joint_error(path, name, joints[name], planned[name]))
-            fraction = _progress(path, name, joints[name])
+                tracking[name] = max(tracking[name], _distance(arm, name, joints[name], planned[name]))
+            fraction = _progress(arm, path, goal, name, joints[name])
             for i, mark in enumerate(ARRIVAL_MARKS):
                 if fraction is not None and marks[name][i] is None and fraction >= mark:
                     marks[name][i] = t
         complete = all(len(joints[n]) == arm.module(n).dof for n in MODULE_NAMES)
-        errors = [_joint_error(path, n, joints[n], goal[n]) if complete else math.inf for n in MODULE_NAMES]
+        errors = [_distance(arm, n, joints[n], goal[n]) if complete else math.inf for n in MODULE_NAMES]
         if on_progress is not None and now - last_shown >= PROGRESS_PERIOD_S and complete:
             last_shown = now
             error_mm = float(np.linalg.norm(_tool_position(arm, joints) - target_p))
             on_progress(min(1.0, t / path.duration) if path.duration > 0 else 1.0, error_mm)
         if t >= path.duration and max(errors) <= tolerance:
             break
-        if t > path.duration + timeout or now - begun > path.duration + timeout + 5.0:
+        if t > path.duration + timeout:
             worst = MODULE_NAMES[int(np.argmax(errors))]
             raise RuntimeFault(
                 f"{worst}: not within {tolerance:g} rad of the goal {timeout:g} s after the path "
                 f"(error {max(errors):.4f} rad)"
             )
         bus.check()
-        time.sleep(streamer.period)
+        time.sleep(poll)
     final = {n: [float(x) for x in joints[n]] for n in MODULE_NAMES}
     return ArmMoveResult(
         target={n: [float(x) for x in goal[n]] for n in MODULE_NAMES},
@@ -279,5 +298,5 @@ def _follow(
         tracking_error=tracking,
         started={n: marks[n][0] for n in MODULE_NAMES},
         ended={n: marks[n][1] for n in MODULE_NAMES},
-        feedforward=feedforward,
+        feedforward=streamer.feedforward,
     )

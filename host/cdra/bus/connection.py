@@ -101,7 +101,8 @@ class ArmBus:
         modules within the rate limits, checked at every sample before anything moves, streamed
         at the SYNC rate with the joint rates fed forward. Options as move_arm's.
         """
-        from cdra.bus.arm_motion import move_arm  # noqa: PLC0415 (arm_motion imports this module's types)
+        # Imported here: arm_motion depends on the node and connection types of this package.
+        from cdra.bus.arm_motion import move_arm
 
         return move_arm(self, target, **options)
 

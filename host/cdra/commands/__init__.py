@@ -1,6 +1,6 @@
 """The bus commands of `cdra` (docs/bus.md), one module per group: scan (scan, status), drive
-(enable, disable, reset, quickstop), nmt, params, move, move_arm (move-arm), home, monitor and sim; common holds what they
-share.
+(enable, disable, reset, quickstop), nmt, params, move, move_arm (move-arm), home, monitor and
+sim; common holds what they share.
 
 `register(subparsers)` adds them to the `cdra` parser; each sets `bus_handler`, which
 `run(args, stdout)` calls. Exit codes: 0 success; 2 bad input, no bus, no such node, or

@@ -8,6 +8,7 @@
 
 #include "cdra/app/setpoint.h"
 #include "cdra/core/cable_kinematics.h"
+#include "cdra/core/joint_rates.h"
 #include "test_parameters.h"
 
 namespace cdra::app {
@@ -65,10 +66,9 @@ void Stream(SetpointGenerator& s, const Path& path, int syncs, bool rates,
   for (int k = 1; k <= syncs; ++k) {
     const float t = k * kPeriod;
     int joint = -1;
-    const SetpointResult r = rates
-                                 ? s.SetJointTarget(path.Q(t), path.QDot(t),
-                                                    &joint)
-                                 : s.SetJointTarget(path.Q(t), &joint);
+    const SetpointResult r =
+        rates ? s.SetJointTarget(path.Q(t), path.QDot(t), &joint)
+              : s.SetJointTarget(path.Q(t), &joint);
     ASSERT_EQ(r, SetpointResult::kAccepted);
     for (int i = 0; i < kStepsPerSync; ++i) {
       s.Step(kDt);
@@ -107,8 +107,7 @@ TEST(SetpointHermite, RatesFollowTheHostPathBetweenSyncs) {
       if (step <= 2 * kStepsPerSync) return;
       const float t = step * kDt;  // the target of a SYNC is due a period on
       worst[rates] = std::fmax(
-          worst[rates],
-          (s.joint_rates() - path.QDot(t)).cwiseAbs().maxCoeff());
+          worst[rates], (s.joint_rates() - path.QDot(t)).cwiseAbs().maxCoeff());
     });
   }
   EXPECT_GT(worst[0], 1e-3f);
@@ -160,16 +159,16 @@ TEST(SetpointHermite, CableRatesAndAccelerationsMatchTheLengths) {
         if (i < 3) continue;  // steps i - 2 .. i all within this segment
         const CableVector<float> fd_rate = (l[2] - l[0]) / (2 * kDt);
         const CableVector<float> fd_accel = (rate[2] - rate[0]) / (2 * kDt);
-        worst_rate = std::fmax(worst_rate,
-                               (fd_rate - rate[1]).cwiseAbs().maxCoeff());
-        worst_accel = std::fmax(worst_accel,
-                                (fd_accel - accel[1]).cwiseAbs().maxCoeff());
+        worst_rate =
+            std::fmax(worst_rate, (fd_rate - rate[1]).cwiseAbs().maxCoeff());
+        worst_accel =
+            std::fmax(worst_accel, (fd_accel - accel[1]).cwiseAbs().maxCoeff());
         peak_rate = std::fmax(peak_rate, rate[1].cwiseAbs().maxCoeff());
         peak_accel = std::fmax(peak_accel, accel[1].cwiseAbs().maxCoeff());
       }
     }
-    EXPECT_GT(peak_rate, 5.0f);     // mm/s: it does move
-    EXPECT_GT(peak_accel, 10.0f);   // mm/s^2: and accelerate
+    EXPECT_GT(peak_rate, 5.0f);    // mm/s: it does move
+    EXPECT_GT(peak_accel, 10.0f);  // mm/s^2: and accelerate
     EXPECT_LT(worst_rate, 0.01f * peak_rate);
     EXPECT_LT(worst_accel, 0.01f * peak_accel);
   }
@@ -195,7 +194,7 @@ TEST(SetpointHermite, AStreamThatStopsEndsOnTheLastTarget) {
 TEST(SetpointHermite, TheJointRateLimitSlowsTheSegment) {
   SetpointGenerator s = Generator(testing::kShoulder, 0.5f);
   JointVector<float> q0 = JointVector<float>::Zero(3), q1(3), v1(3);
-  q1 << 0.2f, 0.0f, 0.0f;
+  q1 << 0.0f, 0.2f, 0.0f;
   v1 << 0.0f, 0.0f, 0.0f;
   s.ResetJoints(q0);
   int joint = -1;
@@ -211,6 +210,76 @@ TEST(SetpointHermite, TheJointRateLimitSlowsTheSegment) {
   EXPECT_TRUE(s.at_target());
   EXPECT_GE(steps, 400);  // 0.2 rad at <= 0.5 rad/s
   EXPECT_TRUE(s.joints().isApprox(q1));
+}
+
+// Untilted (theta = 0: R = Rz(sigma), 3.23) the reference's phi means
+// nothing, and the FK reports any: the reference takes the target's phi at
+// once, instead of turning it at the joint-rate limit, and only tilts.
+TEST(SetpointHermite, AnUntiltedReferenceTakesTheTargetsPhi) {
+  for (bool rates : {false, true}) {
+    SetpointGenerator s = Generator(testing::kShoulder, 1.0f);
+    JointVector<float> q0(3), q1(3), v1 = JointVector<float>::Zero(3);
+    q0 << 2.5f, 0.0f, 0.3f;
+    q1 << -0.5f, 0.1f, 0.3f;
+    s.ResetJoints(q0);
+    const CableVector<float> l0 = s.lengths();
+    int joint = -1;
+    ASSERT_EQ(
+        rates ? s.SetJointTarget(q1, v1, &joint) : s.SetJointTarget(q1, &joint),
+        SetpointResult::kAccepted);
+    s.Step(kDt);
+    // The first step moves the cables by no more than a tilt step would.
+    EXPECT_LT((s.lengths() - l0).cwiseAbs().maxCoeff(), 0.3f * kDt * 1e3f);
+    int steps = 1;
+    while (!s.at_target() && steps < 5000) {
+      s.Step(kDt);
+      ++steps;
+    }
+    EXPECT_TRUE(s.at_target());
+    EXPECT_LE(steps, 110)
+        << rates;  // 0.1 rad of tilt at 1 rad/s, not 3 rad of phi
+  }
+}
+
+// SYNCs that come early or late (a host's thread, up to 2 ms either way):
+// the setpoints still count 0x1006 each, so the reference stays within a
+// jitter's worth of the host's path, with or without the rates, and the
+// rates it feeds forward are the host's, without the bends of the cubic.
+TEST(SetpointHermite, JitteredSyncsKeepTheReferenceOnThePath) {
+  const Path path = ShoulderPath();
+  float worst[2] = {0.0f, 0.0f}, worst_rate[2] = {0.0f, 0.0f};
+  for (int rates = 0; rates < 2; ++rates) {
+    SetpointGenerator s = Generator(testing::kShoulder);
+    s.ResetJoints(path.Q(0.0f));
+    const int pattern[] = {4, 5, 3, 4, 6,
+                           2, 4, 4, 5, 3};  // 1 ms steps per SYNC
+    for (int k = 1; k <= 300; ++k) {
+      const float t = k * kPeriod;
+      int joint = -1;
+      ASSERT_EQ(rates ? s.SetJointTarget(path.Q(t), path.QDot(t), &joint)
+                      : s.SetJointTarget(path.Q(t), &joint),
+                SetpointResult::kAccepted);
+      for (int i = 0; i < pattern[k % 10]; ++i) s.Step(kDt);
+      if (k < 10) continue;
+      worst[rates] = std::fmax(worst[rates],
+                               (s.joints() - path.Q(t)).cwiseAbs().maxCoeff());
+      // The cable rates fed forward against the map at the host's rates.
+      const core::ModuleGeometry<float> g =
+          ModuleGeometryOf(FactoryParameters(testing::kShoulder));
+      const JointVector<float> q = s.joints();
+      const CableVector<float> host = core::JointCableRates(
+          g, core::ComputeCables(g, core::ModuleRotation(g, q)), q,
+          JointVector<float>(path.QDot(t)));
+      worst_rate[rates] = std::fmax(worst_rate[rates],
+                                    (s.rates() - host).cwiseAbs().maxCoeff());
+    }
+  }
+  // 2 ms at up to 0.63 rad/s.
+  EXPECT_LT(worst[0], 2e-3f);
+  EXPECT_LT(worst[1], 2e-3f);
+  // mm/s: the linear approach's rates jump with the jitter, the Hermite
+  // segment's follow the host's.
+  EXPECT_LT(worst_rate[1], 0.25f * worst_rate[0]);
 }
 
 }  // namespace

@@ -139,7 +139,7 @@ class App : public canopen::NodeListener {
   bool homing_gains_ = false;      // the controller runs with 0x2093
   SafetyMonitor safety_;
   ParamError param_error_ = ParamError::kModule;
-  bool heartbeat_fault_ = false;  // lost, with 0x6007 = 1 (a fault)
+  bool heartbeat_fault_ = false;    // lost, with 0x6007 = 1 (a fault)
   bool joint_rates_fresh_ = false;  // 0x2120 written since the last setpoint
   bool started_ = false;
   int control_task_id_ = 0;

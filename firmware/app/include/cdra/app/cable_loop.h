@@ -155,8 +155,8 @@ class CableLoop {
   float min_tension_ = 0.0f;
   float max_tension_ = 0.0f;
   float slew_n_per_s_ = 0.0f;
-  float drive_mass_kg_ = 0.0f;           // M = J (belt / r)^2
-  float inertial_[kMaxCables] = {};      // N, M w_ref_dot per cable
+  float drive_mass_kg_ = 0.0f;       // M = J (belt / r)^2
+  float inertial_[kMaxCables] = {};  // N, M w_ref_dot per cable
   bool taking_up_ = false;
   core::CableMask position_mask_ = 0;     // the last step's position cables
   bool slew_primed_ = false;              // last_position_ holds outputs

@@ -120,8 +120,9 @@ class ModuleController {
   // taking up, the latest accepted one is started once the cables are taut
   // (so that a setpoint sent with the enable is not lost).
   // With q_dot (rad/s, 0x2120) the reference follows a Hermite segment.
-  SetpointResult SetJointTarget(const core::JointVector<float>& q, int* joint,
-                                const core::JointVector<float>* q_dot = nullptr);
+  SetpointResult SetJointTarget(
+      const core::JointVector<float>& q, int* joint,
+      const core::JointVector<float>* q_dot = nullptr);
   bool SetLengthTarget(const core::CableVector<float>& l);
   // Tension setpoints (mode -3).
   void SetTensionTarget(const core::CableVector<float>& t);

@@ -202,9 +202,9 @@ enum class ParamError : uint8_t {
   kFilters,          // a negative or non-finite cut-off
   kFaultThresholds,  // a negative or non-finite threshold, or a low-tension
                      // fraction of 1 or more
-  kTakeUp,  // not low-tension fraction < taut fraction <= 1, a rest speed
-            // <= 0, or not 0 <= hold time < timeout
-  kOutput,  // a negative or non-finite slew limit
+  kTakeUp,       // not low-tension fraction < taut fraction <= 1, a rest speed
+                 // <= 0, or not 0 <= hold time < timeout
+  kOutput,       // a negative or non-finite slew limit
   kFeedForward,  // a negative or non-finite drive inertia
 };
 

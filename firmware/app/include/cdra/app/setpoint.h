@@ -14,11 +14,14 @@
 // streaming a trajectory) is approached instead by a cubic Hermite segment
 // over one interpolation period, from the reference's present angles and
 // rates to the target's: position and velocity are continuous across
-// SYNCs, so the reference has a velocity and an acceleration all along, and
-// the cable loops get both fed forward: the rates L_dot = J_// omega and the
-// accelerations L_ddot = J_// omega_dot + J_//_dot omega from the module's
-// velocity and acceleration maps (§3.2.2-3.3.3, core/joint_rates.h), not
-// from differences of the reference. The same two limits apply, by slowing
+// SYNCs. The cable loops get rates and accelerations fed forward: the rates
+// L_dot = J_// omega and the accelerations L_ddot = J_// omega_dot +
+// J_//_dot omega from the module's velocity and acceleration maps
+// (§3.2.2-3.3.3, core/joint_rates.h) at the reference, with the host's
+// joint rates interpolated linearly over the segment and their slope (not
+// the cubic's derivatives, which a SYNC early or late bends), not from
+// differences of the reference. An untilted spherical reference takes the
+// target's phi (AdoptTiltDirection). The same two limits apply, by slowing
 // the segment's time (the path is kept). A segment that runs out before the
 // next target (a late SYNC) goes on at the target's rates for at most one
 // more period, then returns to the target as a plain setpoint would. A
@@ -102,6 +105,12 @@ class SetpointGenerator {
   core::CableVector<float> Lengths(const core::JointVector<float>& q) const;
   // Whether phi's range is the whole circle (then it goes the short way).
   bool PhiWraps() const;
+  // An untilted spherical reference (theta ~ 0: R = Rz(sigma), 3.23) has
+  // no phi of its own (the FK reports any): it takes the target's, so that
+  // it does not crawl round at the joint-rate limit to a phi that changes
+  // nothing. The rotation moves by at most kUntilted |delta phi|.
+  void AdoptTiltDirection(const core::JointVector<float>& q);
+  static constexpr float kUntilted = 1e-3f;  // rad
   // The joint difference to go.
   core::JointVector<float> JointError() const;
   void StepJoints(float dt);
@@ -134,6 +143,7 @@ class SetpointGenerator {
   core::JointVector<float> seg_v0_;
   core::JointVector<float> seg_dq_;
   core::JointVector<float> seg_v1_;
+  core::JointVector<float> seg_host_v0_;  // the host's rates at the start
   float seg_t_ = 0.0f;
   float tau_ = 0.0f;
   float scale_ = 1.0f;  // the last step's segment time per real time

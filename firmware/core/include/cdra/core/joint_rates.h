@@ -37,8 +37,7 @@ inline Vec3<T> JointAngularVelocity(const ModuleGeometry<T>& g,
                                     const JointVector<T>& q,
                                     const JointVector<T>& q_dot) {
   if (g.type != JointType::kSpherical) return Vec3<T>(T(0), q_dot(0), T(0));
-  return TiltTorsionE(internal::JointTriple(q)) *
-         internal::JointTriple(q_dot);
+  return TiltTorsionE(internal::JointTriple(q)) * internal::JointTriple(q_dot);
 }
 
 // The platform's angular acceleration: (0, alpha_ddot, 0) or (3.33).

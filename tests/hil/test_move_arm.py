@@ -1,0 +1,136 @@
+"""The whole arm to a tool pose (docs/motion.md): `cdra move-arm` plans one path for the three
+modules from the core's IK, checks it at every sample before anything moves, and streams it at
+the SYNC rate with the joint rates (RPDO4), which the modules interpolate by cubic Hermite
+segments with the cable rates and accelerations of their velocity and acceleration maps
+(§3.2.2-3.3.3) fed forward. Checked against the sims' true plants."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hil_support import STATS, Host, Sims, cdra_cli, one_error_line
+
+import cdra
+import cdra.bus
+from cdra.arm import MODULE_NAMES
+from cdra.arm_path import arm_joints
+from cdra.bus.drive import DriveState
+
+NODES = {"shoulder": 1, "elbow": 2, "wrist": 3}
+POSTURE = [0.3, 0.4, 0.1, 0.6, 0.2, 0.3, 0.0]  # the pose's posture; the IK picks its own redundancy
+FAST = [1.0, 0.5, -0.2, 0.8, -0.5, 0.4, 0.3]
+NOT_CLOSED = [-1.38, 1.19, 1.51, 0.0, 0.0, 0.0, 0.0]  # shoulder within its limits, not tension-closed
+PAST_LIMIT = [0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0]  # elbow upper limit 2.44 rad
+SYNC_S = 0.004
+HOUSEKEEPING_S = 0.010  # the modules update their joint angles (TPDO1) at this period (0x2085 sub 2)
+
+
+def _rounded(values: dict[str, float]) -> dict[str, float]:
+    return {k: round(v, 4) for k, v in values.items()}
+
+
+def _power_on(h: Host, sims: Sims) -> None:
+    """Every module power-cycled, at the home pose, and marked to be settled after the test."""
+    for n in NODES.values():
+        sims.power_cycle(n, h.arm)
+        h.dirty.add(n)
+
+
+def _true_tool_position(arm: cdra.Arm, sims: Sims, after_s: float | None = None) -> tuple[np.ndarray, dict]:
+    truths = {}
+    for name, n in NODES.items():
+        doc = sims.truth(n) if after_s is None else sims.truth_after(n, after_s)
+        truths[name] = np.array(doc["joints_rad"])[: arm.module(name).dof]
+    return np.asarray(arm.tool_pose(truths))[:3, 3], truths
+
+
+def test_move_arm_to_a_reachable_pose(clean: Host, sims: Sims) -> None:
+    h, t = clean, clean.transport
+    _power_on(h, sims)
+    arm = cdra.Arm.load()
+    target = np.asarray(arm.tool_pose(arm_joints(arm, POSTURE)))
+    pose = " ".join(repr(float(x)) for x in target[:3].ravel())
+    args = ["move-arm", "--pose", pose, "--sync-period", repr(t.wall(SYNC_S)), "--timeout", repr(t.wall(5.0))]
+    r = cdra_cli(*args, *t.bus_args, "--json")
+    assert r.returncode == 0, r.stderr
+    out = r.json()
+    # The tool within a few mm of the IK target, by the modules' own reported angles, and by the
+    # true plants (the firmware's angles come from the encoders, which do not see cable stretch).
+    assert out["tool_error_mm"] < 3.0, out
+    reported_p = np.asarray(arm.tool_pose(out["joints"]))[:3, 3]
+    assert np.linalg.norm(reported_p - target[:3, 3]) == pytest.approx(out["tool_error_mm"], abs=1e-6)
+    first = sims.truth(1)
+    true_p, truths = _true_tool_position(arm, sims, first["time_s"] + 0.15)
+    true_error = float(np.linalg.norm(true_p - target[:3, 3]))
+    assert true_error < 5.0
+    # Started and ended together: each module's 5 % and 95 % marks of its way, from its TPDO1
+    # angles, which the modules refresh every 10 ms.
+    starts = [out["started"][n] for n in MODULE_NAMES]
+    ends = [out["ended"][n] for n in MODULE_NAMES]
+    assert all(x is not None for x in starts + ends), out
+    start_spread, end_spread = max(starts) - min(starts), max(ends) - min(ends)
+    STATS.add(
+        f"{t.name}: move-arm to {np.round(target[:3, 3], 1).tolist()} mm: path {out['duration_s']:.3f} s, "
+        f"arrived at {out['time_s']:.3f} s; tool error {out['tool_error_mm']:.2f} mm by the modules' angles, "
+        f"{true_error:.2f} mm by the true plants; 5 % marks {np.round(starts, 3).tolist()} s (spread "
+        f"{start_spread * 1e3:.0f} ms), 95 % marks {np.round(ends, 3).tolist()} s (spread {end_spread * 1e3:.0f} ms); "
+        f"tracking error {_rounded(out['tracking_error'])} rad"
+    )
+    # Two SYNCs, plus what the marks cannot resolve: each module's angles are refreshed every
+    # 10 ms (two modules compared) and read every SYNC period.
+    window = 2 * SYNC_S + 2 * HOUSEKEEPING_S + SYNC_S
+    assert start_spread <= window
+    assert end_spread <= window
+    for name, n in NODES.items():
+        assert h.node(n).drive_state() == DriveState.OPERATION_ENABLED  # holding the pose
+        assert np.abs(truths[name] - np.array(out["target"][name])).max() < 0.02
+
+
+@pytest.mark.parametrize(
+    ("angles", "reason"),
+    [(NOT_CLOSED, "shoulder: not tension-closed"), (PAST_LIMIT, "elbow: alpha = ")],
+    ids=["no-closure", "joint-limit"],
+)
+def test_a_refused_path_moves_nothing(clean: Host, sims: Sims, angles: list[float], reason: str) -> None:
+    h, t = clean, clean.transport
+    before = {n: sims.truth(n) for n in NODES.values()}
+    args = ["move-arm", "--angles", ",".join(repr(x) for x in angles), "--sync-period", repr(t.wall(SYNC_S))]
+    r = cdra_cli(*args, *t.bus_args)
+    line = one_error_line(r)
+    assert "path refused, nothing moved: sample " in line
+    assert reason in line
+    for n in NODES.values():
+        node = h.node(n)
+        assert node.nmt_state == "PRE-OPERATIONAL"  # not even started
+        assert node.drive_state() == DriveState.SWITCH_ON_DISABLED
+        after = sims.truth_after(n, before[n]["time_s"] + 0.25)
+        assert np.allclose(after["joints_rad"], before[n]["joints_rad"], atol=1e-3)
+
+
+def test_velocity_feedforward_reduces_the_tracking_error(clean: Host, sims: Sims) -> None:
+    """The same path twice from the home pose, with and without the joint rates (RPDO4)."""
+    h, t = clean, clean.transport
+    arm = cdra.Arm.load()
+    goal = arm_joints(arm, FAST)
+    worst: dict[bool, float] = {}
+    per_module: dict[bool, dict[str, float]] = {}
+    for feedforward in (False, True):
+        _power_on(h, sims)
+        result = h.arm.move_to(
+            goal,
+            arm=arm,
+            joint_rate=0.8,
+            feedforward=feedforward,
+            sync_period=t.wall(SYNC_S),
+            timeout=t.wall(5.0),
+        )
+        assert result.tool_error_mm < 3.0
+        per_module[feedforward] = result.tracking_error
+        worst[feedforward] = max(result.tracking_error.values())
+        h.arm.sync.stop()
+    STATS.add(
+        f"{t.name}: move-arm tracking error (max rotation between TPDO1 angles and the path, rad, "
+        f"0.8 rad/s path): without the joint rates {_rounded(per_module[False])}, "
+        f"with {_rounded(per_module[True])}"
+    )
+    assert worst[True] < worst[False]
