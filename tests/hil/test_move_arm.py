@@ -112,7 +112,7 @@ def test_velocity_feedforward_reduces_the_tracking_error(clean: Host, sims: Sims
     h, t = clean, clean.transport
     arm = cdra.Arm.load()
     goal = arm_joints(arm, FAST)
-    worst: dict[bool, float] = {}
+    rms: dict[bool, dict[str, float]] = {}
     per_module: dict[bool, dict[str, float]] = {}
     for feedforward in (False, True):
         _power_on(h, sims)
@@ -126,11 +126,11 @@ def test_velocity_feedforward_reduces_the_tracking_error(clean: Host, sims: Sims
         )
         assert result.tool_error_mm < 3.0
         per_module[feedforward] = result.tracking_error
-        worst[feedforward] = max(result.tracking_error.values())
+        rms[feedforward] = result.tracking_rms
         h.arm.sync.stop()
     STATS.add(
         f"{t.name}: move-arm tracking error (max rotation between TPDO1 angles and the path, rad, "
         f"0.8 rad/s path): without the joint rates {_rounded(per_module[False])}, "
-        f"with {_rounded(per_module[True])}"
+        f"with {_rounded(per_module[True])}; RMS without {_rounded(rms[False])}, with {_rounded(rms[True])}"
     )
-    assert worst[True] < worst[False]
+    assert sum(rms[True].values()) < sum(rms[False].values())

@@ -54,6 +54,7 @@ class ArmMoveResult:
     duration_s: float  # of the planned path
     time_s: float  # from the first setpoint to the arrival of the last module
     tracking_error: dict[str, float]  # rad: max rotation between reported and planned during the path
+    tracking_rms: dict[str, float]  # rad: its root mean square over the path's samples
     started: dict[str, float | None] = field(default_factory=dict)  # s: 5 % of its way (None: no way)
     ended: dict[str, float | None] = field(default_factory=dict)  # s: 95 % of its way
     feedforward: bool = True
@@ -66,6 +67,7 @@ class ArmMoveResult:
             "duration_s": self.duration_s,
             "time_s": self.time_s,
             "tracking_error": self.tracking_error,
+            "tracking_rms": self.tracking_rms,
             "started": self.started,
             "ended": self.ended,
             "feedforward": self.feedforward,
@@ -250,6 +252,8 @@ def _follow(
     `poll` s of the host's clock; times in the path's)."""
     target_p = _tool_position(arm, goal)
     tracking = dict.fromkeys(MODULE_NAMES, 0.0)
+    squares = dict.fromkeys(MODULE_NAMES, 0.0)
+    counted = 0
     marks: dict[str, list[float | None]] = {n: [None, None] for n in MODULE_NAMES}
     streamer.go()
     last_shown = 0.0
@@ -263,11 +267,14 @@ def _follow(
                 raise RuntimeFault(f"{name}: {node.fault_text()} during the move")
             joints[name] = tele.joints[: arm.module(name).dof]
         planned, _ = path.at(t)
+        counted += t <= path.duration
         for name in MODULE_NAMES:
             if len(joints[name]) < arm.module(name).dof:
                 continue
             if t <= path.duration:
-                tracking[name] = max(tracking[name], _distance(arm, name, joints[name], planned[name]))
+                e = _distance(arm, name, joints[name], planned[name])
+                tracking[name] = max(tracking[name], e)
+                squares[name] += e * e
             fraction = _progress(arm, path, goal, name, joints[name])
             for i, mark in enumerate(ARRIVAL_MARKS):
                 if fraction is not None and marks[name][i] is None and fraction >= mark:
@@ -296,6 +303,7 @@ def _follow(
         duration_s=path.duration,
         time_s=t,
         tracking_error=tracking,
+        tracking_rms={n: math.sqrt(squares[n] / max(1, counted)) for n in MODULE_NAMES},
         started={n: marks[n][0] for n in MODULE_NAMES},
         ended={n: marks[n][1] for n in MODULE_NAMES},
         feedforward=streamer.feedforward,

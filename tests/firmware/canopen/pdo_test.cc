@@ -213,5 +213,26 @@ TEST(PdoRealDictionary, TpdoCobIdsCarryTheNodeIdAndNoRtr) {
   EXPECT_EQ(h.SentWithId(0x482).size(), 1u);
 }
 
+// cdra's RPDO4 (0x1403, no RPDO2 or RPDO3): served on 0x500 + n, its six
+// bytes the joint velocity setpoints 0x2120; at a SYNC the RPDOs are applied
+// highest number first, so RPDO1 finds RPDO4's data written.
+TEST(PdoRealDictionary, Rpdo4IsServedAndAppliedBeforeRpdo1) {
+  NodeHarness<od::Dictionary> h(3);
+  h.BootInto(NmtState::kOperational);
+  EXPECT_EQ(h.Sdo(UploadRequest(0x1403, 1)), "4303140103050000");
+  h.Receive(0x503, "E80318FC0000");  // 0.1, -0.1, 0 rad/s
+  h.Receive(0x203, "0F00102700000000");
+  EXPECT_TRUE(h.listener.rpdos.empty());  // synchronous: at the next SYNC
+  h.Receive(0x080, "");
+  EXPECT_EQ(h.listener.rpdos, (std::vector<size_t>{3, 0}));
+  EXPECT_EQ(h.dict.values().joint_velocity_setpoint[0], 1000);
+  EXPECT_EQ(h.dict.values().joint_velocity_setpoint[1], -1000);
+  EXPECT_EQ(h.dict.values().joint_angle_setpoint[0], 10000);
+  // RPDO2 and RPDO3 are absent: their COB-IDs are nobody's.
+  h.Receive(0x303, "000000000000");
+  h.Receive(0x080, "");
+  EXPECT_EQ(h.listener.rpdos.size(), 2u);
+}
+
 }  // namespace
 }  // namespace cdra::canopen
