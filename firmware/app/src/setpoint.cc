@@ -132,9 +132,17 @@ SetpointResult SetpointGenerator::SetJointTarget(
   q_target_ = q;
   const float rate = limits_.max_joint_rate_rad_s;
   seg_q0_ = q_;
-  seg_v0_ = q_dot_.size() == n ? q_dot_ : core::JointVector<float>::Zero(n);
-  // The host's previous rates: the last segment's end rates if it was one.
-  seg_host_v0_ = hermite_ && seg_v1_.size() == n ? seg_v1_ : seg_v0_;
+  // The segment starts at the host's previous rates (the last segment's end
+  // rates), not at the reference's own: after a SYNC early or late, or a
+  // step the limits slowed, the reference's rates carry that bend or that
+  // slowing into every following segment (a reference once behind would
+  // start each segment slower, overshoot more to catch up, be slowed
+  // again). From rest, or after a linear approach, its own.
+  const bool chained = hermite_ && seg_v1_.size() == n;
+  seg_v0_ = chained ? seg_v1_
+                    : (q_dot_.size() == n ? q_dot_
+                                          : core::JointVector<float>::Zero(n));
+  seg_host_v0_ = seg_v0_;
   seg_dq_ = JointError();
   seg_v1_.resize(n);
   for (int k = 0; k < n; ++k) {

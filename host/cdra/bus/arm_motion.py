@@ -3,7 +3,7 @@
 The core's IK (3.36-3.43) gives the goal posture; `cdra.arm_path` joins the modules' present
 posture to it by one joint-space path, timed for the slowest joint or cable; the path is checked
 at every sample before anything moves; then every SYNC the three modules get their point of the
-path, with its joint rates (RPDO4) unless `feedforward=False` (docs/motion.md).
+path, with its joint rates (RPDO4) if `feedforward=True` (docs/motion.md).
 
 >>> import cdra.bus
 >>> with cdra.bus.connect() as bus:  # doctest: +SKIP
@@ -172,7 +172,7 @@ def move_arm(
     cable_speed: float = DEFAULT_CABLE_SPEED,
     tolerance: float = 0.005,
     timeout: float = 10.0,
-    feedforward: bool = True,
+    feedforward: bool = False,
     sync_period: float | None = None,
     on_progress: Callable[[float, float], None] | None = None,
 ) -> ArmMoveResult:
@@ -183,7 +183,8 @@ def move_arm(
     after a quick stop), keeps every joint within `joint_rate` (rad/s) and every cable within
     `cable_speed` (mm/s), and is refused before anything moves (ParameterError naming the first
     infeasible sample) if it leaves a joint limit or the tension closure anywhere. Streamed at the
-    SYNC rate with the joint rates fed forward (RPDO4) unless `feedforward` is False, then held
+    SYNC rate, with the joint rates fed forward (RPDO4) if `feedforward` (not the default: on a
+    host whose SYNCs jitter it does not yet track better, docs/motion.md), then held
     until every module is within `tolerance` (rad, the angle of the rotation between its reported
     and its goal orientation) of the goal. `on_progress(fraction, error_mm)`:
     the fraction of the path's time and the tool position's distance from the target, by the

@@ -99,7 +99,8 @@ class ArmBus:
 
         `cdra.bus.arm_motion.move_arm` with this bus: the core's IK, one path for all three
         modules within the rate limits, checked at every sample before anything moves, streamed
-        at the SYNC rate with the joint rates fed forward. Options as move_arm's.
+        at the SYNC rate (with the joint rates fed forward if feedforward=True). Options as
+        move_arm's.
         """
         # Imported here: arm_motion depends on the node and connection types of this package.
         from cdra.bus.arm_motion import move_arm

@@ -19,7 +19,7 @@ def register(sub: Any) -> None:
         sub,
         "move-arm",
         "move the whole arm to a tool pose (the core's IK; one path for all three modules, "
-        "timed for the slowest, checked before it moves; streamed at the SYNC rate with the joint rates)",
+        "timed for the slowest, checked before it moves; streamed at the SYNC rate)",
         _move_arm,
     )
     goal = p.add_mutually_exclusive_group(required=True)
@@ -52,9 +52,10 @@ def register(sub: Any) -> None:
     p.add_argument("--tolerance", type=positive, default=0.005, metavar="RAD", help="arrival tolerance (0.005 rad)")
     p.add_argument("--timeout", type=positive, default=10.0, metavar="S", help="give up S after the path's end")
     p.add_argument(
-        "--no-feedforward",
+        "--feedforward",
         action="store_true",
-        help="send no joint rates (RPDO4): the modules interpolate linearly, as for `cdra move`",
+        help="send the path's joint rates too (RPDO4): the modules interpolate by cubic Hermite segments "
+        "and feed the cable rates and accelerations forward (docs/motion.md: not yet the default)",
     )
     p.add_argument(
         "--sync-period",
@@ -97,7 +98,7 @@ def _move_arm(args: argparse.Namespace, stdout: TextIO) -> int:
             cable_speed=args.cable_speed,
             tolerance=args.tolerance,
             timeout=args.timeout,
-            feedforward=not args.no_feedforward,
+            feedforward=args.feedforward,
             sync_period=args.sync_period,
             on_progress=shown,
         )
