@@ -18,7 +18,7 @@ import threading
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -32,13 +32,25 @@ from cdra.arm_path import (
     first_infeasible,
     plan_arm_path,
 )
-from cdra.bus.drive import CW_ENABLE_OPERATION, SW_TARGET_REACHED, DriveState
+from cdra.bus.drive import CW_ENABLE_OPERATION, JOINT_MODE, SW_TARGET_REACHED, DriveState
 from cdra.bus.errors import ParameterError, RuntimeFault
-from cdra.bus.motion import JOINT_MODE
 
 if TYPE_CHECKING:
-    from cdra.bus.connection import ArmBus
+    from cdra.bus.network import SyncProducer
     from cdra.bus.node import ModuleNode, RpdoSender
+
+
+class MotionHost(Protocol):
+    """What a move uses of the host's connection (an ArmBus, whose move_to calls move_arm),
+    declared here so that this module need not import the connection."""
+
+    sync: SyncProducer
+    settings: Any  # cdra.bus.protocol's settings: sync_period_s
+
+    def node(self, key: int | str, check: bool = False) -> ModuleNode: ...
+
+    def check(self) -> None: ...
+
 
 PROGRESS_PERIOD_S = 0.05  # on_progress calls, about 20 per second
 ARRIVAL_MARKS = (0.05, 0.95)  # the fractions of its way at which a module counts as started, ended
@@ -163,7 +175,7 @@ def _tool_position(arm: Arm, joints: Mapping[str, Any]) -> npt.NDArray[np.float6
 
 
 def move_arm(
-    bus: ArmBus,
+    bus: MotionHost,
     target: npt.ArrayLike | Mapping[str, Any],
     *,
     arm: Arm | None = None,
@@ -238,7 +250,7 @@ def _wait_taut(nodes: dict[str, ModuleNode], timeout: float) -> None:
 
 
 def _follow(
-    bus: ArmBus,
+    bus: MotionHost,
     arm: Arm,
     nodes: dict[str, ModuleNode],
     path: ArmPath,

@@ -24,6 +24,8 @@ SW_INTERNAL_LIMIT = 1 << 11
 SW_HOMING_ATTAINED = 1 << 12  # homing mode only (docs/homing.md)
 SW_HOMING_ERROR = 1 << 13
 
+JOINT_MODE = -1  # Modes of operation (0x6060): joint angles (protocol/README.md)
+
 
 class DriveState(enum.Enum):
     NOT_READY_TO_SWITCH_ON = "not ready to switch on"

@@ -16,14 +16,13 @@ from typing import TYPE_CHECKING, Any
 
 from cdra import arm_file
 from cdra.bus import protocol
-from cdra.bus.drive import CW_ENABLE_OPERATION, DriveState
+from cdra.bus.drive import CW_ENABLE_OPERATION, JOINT_MODE, DriveState
 from cdra.bus.errors import ParameterError, RuntimeFault
 
 if TYPE_CHECKING:
     from cdra.bus.connection import ArmBus
     from cdra.bus.node import ModuleNode
 
-JOINT_MODE = -1  # Modes of operation: joint angles (protocol/README.md)
 REVOLUTE = 1  # Module.Joint type: 1 revolute (the elbow), 3 spherical; 0 unconfigured
 
 
