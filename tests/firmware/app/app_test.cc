@@ -49,6 +49,9 @@ TEST(App, BootsWithTheFactoryGeometryOfItsNodeId) {
     EXPECT_EQ(h.Read(0x2200, 1),
               static_cast<uint32_t>(std::lround(home / 0.01f)));
     EXPECT_EQ(h.Read(0x2203, 0), 0u);  // FK residual
+    // 0x2085: the tasks' periods, as the board runs them.
+    EXPECT_EQ(h.Read(0x2085, 1), AppConfig{}.control_period_us);  // 1000
+    EXPECT_EQ(h.Read(0x2085, 2), AppConfig{}.housekeeping_period_us);
   }
 }
 

@@ -84,7 +84,10 @@ TEST(OdBinding, TheTunablesReadBackWhatWasWritten) {
   EXPECT_EQ(p.take_up.timeout_s, 3.0f);
   v.position_loop_output.tension_slew_limit = 500.0f;
   EXPECT_EQ(ReadParameters(v).output.tension_slew_n_per_s, 500.0f);
-  EXPECT_EQ(d.output.tension_slew_n_per_s, 0.0f);  // no limit by default
+  EXPECT_EQ(d.output.tension_slew_n_per_s, 0.0f);       // no limit by default
+  EXPECT_EQ(d.feedforward.drive_inertia_kg_m2, 1e-5f);  // the sim's rotor
+  v.feed_forward.drive_inertia = 2e-5f;
+  EXPECT_EQ(ReadParameters(v).feedforward.drive_inertia_kg_m2, 2e-5f);
 }
 
 TEST(OdBinding, SetpointsComeOutInSiUnits) {
@@ -113,6 +116,7 @@ TEST(OdBinding, OnlyTheConfigurationObjectsAreConfiguration) {
   EXPECT_FALSE(IsConfigurationIndex(0x2092));  // the homing's result
   EXPECT_TRUE(IsConfigurationIndex(0x2080));   // the tunables
   EXPECT_TRUE(IsConfigurationIndex(0x2084));
+  EXPECT_TRUE(IsConfigurationIndex(0x2086));   // feed-forward
   EXPECT_FALSE(IsConfigurationIndex(0x2100));  // setpoints
   EXPECT_FALSE(IsConfigurationIndex(0x2200));  // telemetry
   EXPECT_FALSE(IsConfigurationIndex(0x6040));

@@ -138,6 +138,14 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
       {"negative slew limit",
        [](Parameters* p) { p->output.tension_slew_n_per_s = -1.0f; },
        ParamError::kOutput},
+      {"negative drive inertia",
+       [](Parameters* p) { p->feedforward.drive_inertia_kg_m2 = -1e-6f; },
+       ParamError::kFeedForward},
+      {"drive inertia not finite",
+       [](Parameters* p) {
+         p->feedforward.drive_inertia_kg_m2 = std::nanf("");
+       },
+       ParamError::kFeedForward},
   };
   for (const Case& c : cases) {
     Parameters p = good;
