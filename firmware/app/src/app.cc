@@ -40,6 +40,7 @@ App::App(const hal::Board& board, const AppConfig& config)
 
 void App::Start() {
   node_.Start();  // loads the parameters: OnReset(kNode)
+  WriteLoopPeriods();
   drive_.InitialisationDone();
   control_task_id_ = scheduler_.Add(&control_task_, config_.control_period_us);
   scheduler_.Add(&housekeeping_task_, config_.housekeeping_period_us);
@@ -77,8 +78,17 @@ void App::OnReset(canopen::ResetKind kind) {
   engaged_count_ = 0;
   reported_ = 0;
   heartbeat_fault_ = false;
+  joint_rates_fresh_ = false;
+  WriteLoopPeriods();
   Reconfigure();
   ConfigurePeers();
+}
+
+// 0x2085: what the tasks run at, read-only (docs/control.md, Loop rates).
+void App::WriteLoopPeriods() {
+  od::Storage& v = values();
+  v.loop_periods.control_period = config_.control_period_us;
+  v.loop_periods.housekeeping_period = config_.housekeeping_period_us;
 }
 
 void App::OnSync(uint8_t /*counter*/) {
@@ -114,6 +124,10 @@ void App::OnRpdoWritten(size_t pdo) {
       known_moment_.OnPeer(1, a, now_us);
       return;
     }
+    case kJointRatePdo:  // RPDO4: the joint rates for the joint setpoint of
+      // the same SYNC; the node writes it before RPDO1 (node.cc).
+      joint_rates_fresh_ = true;
+      return;
     default:
       return;
   }
@@ -166,6 +180,9 @@ void App::OnObjectWritten(const canopen::OdEntry& entry) {
       return;
     case od::kJointAngleSetpointIndex:
       ApplyJointSetpoint();
+      return;
+    case od::kJointVelocitySetpointIndex:
+      joint_rates_fresh_ = true;
       return;
     case od::kCableLengthSetpointIndex:
       ApplyLengthSetpoint();
@@ -308,8 +325,14 @@ void App::ApplyJointSetpoint() {
   }
   const int dof = controller_.parameters().dof();
   const core::JointVector<float> q = JointSetpoint(values(), dof);
+  // Joint rates written since the last setpoint go with this one (a
+  // Hermite segment); a setpoint without is approached linearly.
+  const core::JointVector<float> q_dot = JointRateSetpoint(values(), dof);
+  const bool with_rates = joint_rates_fresh_;
+  joint_rates_fresh_ = false;
   int joint = -1;
-  switch (controller_.SetJointTarget(q, &joint)) {
+  switch (
+      controller_.SetJointTarget(q, &joint, with_rates ? &q_dot : nullptr)) {
     case SetpointResult::kAccepted:
       node_.ClearError(kEmcySetpointRejected);
       return;

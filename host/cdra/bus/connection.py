@@ -8,7 +8,7 @@ import struct
 import time
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import can
 
@@ -27,6 +27,9 @@ from cdra.bus.network import (
 from cdra.bus.node import ModuleNode
 from cdra.bus.sim_state import running_bus_layer
 from cdra.bus.udp_guard import check_udp_stays_local
+
+if TYPE_CHECKING:
+    from cdra.bus.arm_motion import ArmMoveResult
 
 DEFAULT_SDO_TIMEOUT_S = 0.5
 DEFAULT_STATE_TIMEOUT_S = 2.0
@@ -92,6 +95,19 @@ class ArmBus:
         self.network.check()
         if self.sync.error is not None:
             raise BusError(f"SYNC producer stopped: {self.sync.error}")
+
+    def move_to(self, target: Any, **options: Any) -> ArmMoveResult:
+        """Moves the whole arm to a tool pose T_OF (or a posture) and returns where it ended.
+
+        `cdra.bus.arm_motion.move_arm` with this bus: the core's IK, one path for all three
+        modules within the rate limits, checked at every sample before anything moves, streamed
+        at the SYNC rate (with the joint rates fed forward if feedforward=True). Options as
+        move_arm's.
+        """
+        # Imported here: arm_motion depends on the node and connection types of this package.
+        from cdra.bus.arm_motion import move_arm
+
+        return move_arm(self, target, **options)
 
     # --- nodes --------------------------------------------------------------
 
