@@ -165,15 +165,46 @@ emcy:
     fault: false
     item: joint
     value: {type: real32, unit: rad}
-    when: a joint setpoint outside the joint limits was received; the previous setpoint is
-      kept (item = the offending joint, value = the requested angle)
+    when: a joint setpoint outside the joint limits, or at a pose where the module's cables
+      are not tension-closed (thesis 4.3.3), was received; the previous setpoint is kept
+      (item = the offending joint and value = the requested angle; item 0 and value NaN
+      for a pose without tension closure)
   - code: 0xFF06
     name: estop
     register: [generic, manufacturer]
-    fault: true
+    fault: false
     item: none
     value: none
-    when: the emergency-stop input is active
+    when: the emergency-stop input is active; the module quick-stops with its cables held
+      (drives on, not a fault), and cannot be enabled again until the input is released
+  - code: 0xFF10
+    name: cable_lost
+    register: [generic, manufacturer]
+    fault: false
+    item: cable
+    value: {type: real32, unit: mm}
+    when: a cable was judged lost (0x20A0; its tension near zero while its drum wound it in
+      past its reference) and the remaining cables are tension-closed at the pose; the module
+      goes on in degraded mode without it (0x2208; value = how far it wound in past its
+      reference)
+  - code: 0xFF11
+    name: cable_lost_no_closure
+    register: [generic, manufacturer]
+    fault: false
+    item: cable
+    value: {type: real32, unit: mm}
+    when: a cable was judged lost (as cable_lost) and the remaining cables are not
+      tension-closed at the pose; the module quick-stops holding the remaining cables
+      (0x603F = this code)
+  - code: 0xFF12
+    name: collision
+    register: [generic, manufacturer]
+    fault: false
+    item: none
+    value: {type: real32, unit: N mm}
+    when: the external moment estimated from the measured tensions (0x2209) exceeded the
+      collision threshold (0x20A1 sub 1) for sub 3; the module reacts as sub 2 says (yield
+      or quick stop; 0x603F = this code); value = the estimate's magnitude
 
 # SDO abort codes (CiA 301 7.2.4.3.17) the server sends, and when.
 sdo_abort:
@@ -227,4 +258,4 @@ sdo_abort:
     when: 0x1010 or 0x1011 written with a value other than the 'save' or 'load' signature
   - code: 0x08000022
     name: device_state
-    when: a configuration object (0x2000-0x2084, PERSIST_APP) written while operation is enabled
+    when: a configuration object (0x2000-0x2084, 0x20A0-0x20A1, PERSIST_APP) written while operation is enabled

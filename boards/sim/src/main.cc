@@ -129,6 +129,11 @@ int Run(const Options& o) {
     std::fprintf(stderr, "cdra-sim: %s\n", error.c_str());
     return 1;
   }
+  if (o.cut_cable > geometry.cables()) {
+    std::fprintf(stderr, "cdra-sim: --cut-cable: the %s module has %d cables\n",
+                 o.module.c_str(), geometry.cables());
+    return 2;
+  }
   InstallStopHandlers();
   SignalEStop::InstallHandlers();
   SignalEStop estop;
@@ -139,6 +144,14 @@ int Run(const Options& o) {
   if (o.stall_at_s >= 0.0) {
     sim.StallAt(static_cast<uint64_t>(o.stall_at_s * 1e6),
                 static_cast<uint64_t>(o.stall_ms * 1e3));
+  }
+  if (o.cut_cable > 0) {
+    sim.CutAt(static_cast<uint64_t>(o.cut_at_s * 1e6), o.cut_cable - 1);
+  }
+  if (o.bump_at_s >= 0.0) {
+    sim.BumpAt(static_cast<uint64_t>(o.bump_at_s * 1e6),
+               static_cast<uint64_t>(o.bump_ms * 1e3),
+               Eigen::Vector3d(o.bump_nm[0], o.bump_nm[1], o.bump_nm[2]));
   }
   Pacer pacer(o.clock_scale);
   pacer.Anchor(WallMicros(), sim.now_us());

@@ -65,6 +65,7 @@ ModulePlant::ModulePlant(const core::ModuleGeometry<double>& geometry_mm,
   command_.assign(m, 0.0);
   tension_.assign(m, 0.0);
   reading_.assign(m, 0.0f);
+  cut_.assign(m, false);
   for (int i = 0; i < m; ++i) reading_[i] = sensors_[i].Read(0.0, rng_);
   if (!params.start_joints.empty()) {
     core::JointVector<double> q(static_cast<int>(params.start_joints.size()));
@@ -128,8 +129,9 @@ void ModulePlant::Step() {
   const int m = cables();
   core::CableVector<double> t(m);
   for (int i = 0; i < m; ++i) {
-    t(i) =
-        cable_.Tension(s.length(i), l_dot(i), FreeLength(i), FreeLengthRate(i));
+    t(i) = cut_[i] ? 0.0
+                   : cable_.Tension(s.length(i), l_dot(i), FreeLength(i),
+                                    FreeLengthRate(i));
     tension_[i] = t(i);
     reading_[i] = sensors_[i].Read(t(i), rng_);
   }
@@ -137,9 +139,9 @@ void ModulePlant::Step() {
   const core::JointVector<double> moment_dof = a * t;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
   if (geometry_m_.type == core::JointType::kRevolute) {
-    moment.y() = moment_dof(0);
+    moment.y() = moment_dof(0) + external_.y();
   } else {
-    moment = moment_dof;
+    moment = moment_dof + external_;
   }
   for (int i = 0; i < m; ++i) {
     motors_[i].Step(command_[i], params_.transmission.MotorLoad(t(i)), dt);

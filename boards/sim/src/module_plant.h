@@ -94,6 +94,16 @@ class ModulePlant {
   // without them.
   Eigen::Vector3d ClampMoment() const;
 
+  // A test of the lost-cable behaviour (--cut-cable): from now on cable i
+  // carries nothing, its drum turning free of load.
+  void CutCable(int cable) { cut_[cable] = true; }
+  bool cut(int cable) const { return cut_[cable]; }
+  // A test of the collision check (--bump-at): an external moment on the
+  // platform (N m, base axes; for the elbow only its y part acts), held
+  // until changed.
+  void set_external_moment(const Eigen::Vector3d& nm) { external_ = nm; }
+  const Eigen::Vector3d& external_moment() const { return external_; }
+
   Eigen::Matrix3d rotation() const { return platform_.rotation(); }
   // The true joint coordinates: alpha, or (phi, theta, sigma).
   core::JointVector<double> joints() const;
@@ -122,6 +132,8 @@ class ModulePlant {
   std::vector<double> command_;
   std::vector<double> tension_;
   std::vector<float> reading_;
+  std::vector<bool> cut_;
+  Eigen::Vector3d external_ = Eigen::Vector3d::Zero();
   std::mt19937 rng_;
   uint64_t time_us_ = 0;
 };

@@ -33,6 +33,50 @@ bool ParseLong(const std::string& s, long lo, long hi, long* out) {
   return true;
 }
 
+// The safety tests' options (--cut-cable, --cut-at, --bump-at, --bump-nm,
+// --bump-ms): true if `arg` is one of them, *error set if its value is bad.
+bool ParseSafetyTestOption(const std::string& arg, const std::string& value,
+                           Options* o, std::string* error) {
+  long n = 0;
+  double x = 0.0;
+  if (arg == "--cut-cable") {
+    if (!ParseLong(value, 1, 8, &n)) {
+      *error = "--cut-cable must be a cable number 1..8, not '" + value + "'";
+    }
+    o->cut_cable = static_cast<int>(n);
+  } else if (arg == "--cut-at" || arg == "--bump-at") {
+    if (!ParseDouble(value, &x) || x < 0.0) {
+      *error = arg + " must be a number of seconds >= 0, not '" + value + "'";
+    }
+    (arg == "--cut-at" ? o->cut_at_s : o->bump_at_s) = x;
+  } else if (arg == "--bump-ms") {
+    if (!ParseDouble(value, &x) || x <= 0.0) {
+      *error = "--bump-ms must be a positive number of ms, not '" + value + "'";
+    }
+    o->bump_ms = x;
+  } else if (arg == "--bump-nm") {
+    o->bump_nm.clear();
+    std::string word;
+    bool ok = true;
+    for (size_t at = 0; ok && at <= value.size(); ++at) {
+      if (at < value.size() && value[at] != ',') {
+        word += value[at];
+        continue;
+      }
+      ok = ParseDouble(word, &x);
+      if (ok) o->bump_nm.push_back(x);
+      word.clear();
+    }
+    if (!ok || o->bump_nm.size() != 3) {
+      *error =
+          "--bump-nm must be a moment in N m as 'x,y,z', not '" + value + "'";
+    }
+  } else {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 const char* UsageText() {
@@ -74,6 +118,16 @@ on a virtual CAN bus. See boards/sim/README.md.
                          virtual time the firmware stops running (its control
                          step stalls) for --stall-ms while the plant goes on
   --stall-ms MS          the stall's length in ms of virtual time (default 50)
+  --cut-cable I          a test of the lost-cable behaviour: cable I (1..m)
+                         is cut at --cut-at seconds of virtual time (default
+                         0) and carries nothing from then on
+  --cut-at S             when that cable is cut
+  --bump-at S            a test of the collision check: at S seconds of
+                         virtual time an external moment --bump-nm acts on
+                         the platform for --bump-ms
+  --bump-nm X,Y,Z        that moment, N m in the module's base axes (the
+                         elbow feels only Y); required with --bump-at
+  --bump-ms MS           how long it acts, ms of virtual time (default 200)
   --quiet                no start and stop messages on stderr
   --help                 this text
 
@@ -127,7 +181,9 @@ bool ParseOptions(int argc, const char* const* argv,
         "--node-id",    "--module",        "--interface", "--channel",
         "--port",       "--truth",         "--clock",     "--clock-scale",
         "--storage",    "--tension-noise", "--seed",      "--duration",
-        "--state-file", "--start-pose",    "--stall-at",  "--stall-ms"};
+        "--state-file", "--start-pose",    "--stall-at",  "--stall-ms",
+        "--cut-cable",  "--cut-at",        "--bump-at",   "--bump-nm",
+        "--bump-ms"};
     bool known = false;
     for (const char* name : kWithValue) known = known || arg == name;
     if (!known) {
@@ -140,6 +196,10 @@ bool ParseOptions(int argc, const char* const* argv,
         return false;
       }
       value = argv[++k];
+    }
+    if (ParseSafetyTestOption(arg, value, o, error)) {
+      if (!error->empty()) return false;
+      continue;
     }
     long n = 0;
     double x = 0.0;
@@ -274,6 +334,10 @@ bool ParseOptions(int argc, const char* const* argv,
     *error = "--start-pose of the " + o->module + " takes " +
              std::to_string(dof) + " angle(s), not " +
              std::to_string(o->start_pose.size());
+    return false;
+  }
+  if (o->bump_at_s >= 0.0 && o->bump_nm.empty()) {
+    *error = "--bump-at needs --bump-nm X,Y,Z";
     return false;
   }
   if (!have_channel) {

@@ -5,7 +5,8 @@
 //            [--clock-scale X] [--realtime] [--fast] [--storage FILE]
 //            [--tension-noise N] [--seed S] [--duration S]
 //            [--state-file FILE] [--start-pose ANGLES] [--homing-clamps]
-//            [--stall-at S] [--stall-ms MS]
+//            [--stall-at S] [--stall-ms MS] [--cut-cable I --cut-at S]
+//            [--bump-at S --bump-nm X,Y,Z] [--bump-ms MS]
 //            [--quiet] [--help]
 #ifndef CDRA_BOARDS_SIM_OPTIONS_H_
 #define CDRA_BOARDS_SIM_OPTIONS_H_
@@ -36,6 +37,12 @@ struct Options {
   bool homing_clamps = false;
   double stall_at_s = -1.0;  // virtual s of the firmware stall; < 0: none
   double stall_ms = 50.0;    // how long the firmware stalls then
+  // Safety tests (docs/safety.md): a cable cut, an external moment.
+  int cut_cable = 0;            // 1..m; 0: none
+  double cut_at_s = 0.0;        // virtual s
+  double bump_at_s = -1.0;      // virtual s; < 0: none
+  std::vector<double> bump_nm;  // N m, base axes (x, y, z)
+  double bump_ms = 200.0;       // how long it acts
   bool quiet = false;
   bool help = false;
 };

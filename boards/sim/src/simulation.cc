@@ -17,8 +17,22 @@ Simulation::Simulation(const core::ModuleGeometry<double>& truth_mm,
 
 void Simulation::AdvanceTo(uint64_t t_us) {
   while (plant_.time_us() + plant_.step_us() <= t_us) {
+    ApplyEvents();
     plant_.Step();
     if (!Stalled()) app_.Step();
+  }
+}
+
+void Simulation::ApplyEvents() {
+  const uint64_t now = plant_.time_us();
+  if (cut_cable_ >= 0 && now >= cut_at_us_ && !plant_.cut(cut_cable_)) {
+    plant_.CutCable(cut_cable_);
+  }
+  // Only at the bump's edges: the moment is the plant's to keep otherwise.
+  const bool bump = now >= bump_from_us_ && now < bump_until_us_;
+  if (bump != bumping_) {
+    plant_.set_external_moment(bump ? bump_nm_ : Eigen::Vector3d::Zero());
+    bumping_ = bump;
   }
 }
 

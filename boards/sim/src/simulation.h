@@ -48,6 +48,20 @@ class Simulation {
     stall_until_us_ = at_us + for_us;
   }
 
+  // A test of the lost-cable behaviour (--cut-cable): cable `cable` (0..)
+  // is cut at virtual time `at_us`.
+  void CutAt(uint64_t at_us, int cable) {
+    cut_at_us_ = at_us;
+    cut_cable_ = cable;
+  }
+  // A test of the collision check (--bump-at): an external moment `nm` (N m)
+  // on the platform from `at_us` for `for_us`.
+  void BumpAt(uint64_t at_us, uint64_t for_us, const Eigen::Vector3d& nm) {
+    bump_from_us_ = at_us;
+    bump_until_us_ = at_us + for_us;
+    bump_nm_ = nm;
+  }
+
   uint64_t now_us() const { return plant_.time_us(); }
   bool Stalled() const {
     return now_us() >= stall_from_us_ && now_us() < stall_until_us_;
@@ -64,6 +78,14 @@ class Simulation {
   app::App app_;
   uint64_t stall_from_us_ = 0;
   uint64_t stall_until_us_ = 0;  // no stall while equal to stall_from_us_
+  // The cut and the bump at the plant's time (before each plant step).
+  void ApplyEvents();
+  int cut_cable_ = -1;  // none
+  uint64_t cut_at_us_ = 0;
+  uint64_t bump_from_us_ = 0;
+  uint64_t bump_until_us_ = 0;  // no bump while equal to bump_from_us_
+  Eigen::Vector3d bump_nm_ = Eigen::Vector3d::Zero();
+  bool bumping_ = false;
 };
 
 }  // namespace cdra::sim

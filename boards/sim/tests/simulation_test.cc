@@ -220,7 +220,10 @@ TEST_P(ClosedLoopTest, EnablingTensionsTheCablesAndAJointMoveIsFollowed) {
   EXPECT_EQ(b.Upload(0x603F, 0), 0u) << "no fault";
 }
 
-TEST_P(ClosedLoopTest, TheEStopFaultsTheModuleAndRemovesDrivePower) {
+// The e-stop quick-stops the module with its cables held (docs/safety.md):
+// EMCY 0xFF06, Quick stop active, the drives powered, every cable taut and
+// the platform where it was; no enable while the button is pressed.
+TEST_P(ClosedLoopTest, TheEStopQuickStopsTheModuleHoldingItsCables) {
   FakeStorage storage(kStorageBytes);
   Bench b(GetParam(), &storage);
   b.sim().Start();
@@ -228,8 +231,9 @@ TEST_P(ClosedLoopTest, TheEStopFaultsTheModuleAndRemovesDrivePower) {
   Enable(&b);
   b.Run(0.3);
   b.Take();
+  const Eigen::Matrix3d before = b.sim().plant().rotation();
   b.estop().asserted = true;
-  b.Run(0.1);
+  b.Run(0.5);
   bool emcy = false;
   for (const hal::CanFrame& f : b.Take()) {
     if (f.id == 0x080u + b.node() && f.data[0] == 0x06 && f.data[1] == 0xFF) {
@@ -237,10 +241,24 @@ TEST_P(ClosedLoopTest, TheEStopFaultsTheModuleAndRemovesDrivePower) {
     }
   }
   EXPECT_TRUE(emcy);
-  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x4F, 0x08u) << "fault";
-  for (int i = 0; i < b.sim().plant().cables(); ++i) {
-    EXPECT_EQ(b.sim().plant().torque(i), 0.0);
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x07u) << "quick stop active";
+  EXPECT_EQ(b.Upload(0x603F, 0), 0xFF06u);
+  const ModulePlant& plant = b.sim().plant();
+  for (int i = 0; i < plant.cables(); ++i) {
+    EXPECT_GT(plant.tension(i), 5.0 * 0.9) << "cable " << i;
+    EXPECT_GT(plant.torque(i), 0.0) << "cable " << i;
   }
+  EXPECT_LT(core::LogSo3<double>(
+                Eigen::Matrix3d(before.transpose() * plant.rotation()))
+                .norm(),
+            0.005);
+  // Pressed, an enable changes nothing; released, it resumes (16).
+  EXPECT_EQ(b.Download(kControlword, 0, 0x0F, 2), 0x60);
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x07u);
+  b.estop().asserted = false;
+  b.Run(0.01);
+  EXPECT_EQ(b.Download(kControlword, 0, 0x0F, 2), 0x60);
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x27u) << "operation enabled";
 }
 
 TEST_P(ClosedLoopTest, ReEnablingAfterAnUnpoweredSpellTakesUpTheSlack) {
@@ -328,6 +346,176 @@ TEST(SimulationTest, StoredParametersSurviveAPowerCycle) {
   b.Take();
   b.Run(1.0);
   EXPECT_EQ(b.Take().size(), 4u);  // heartbeats at 0.25, 0.5, 0.75, 1.0 s
+}
+
+// --- Safety (docs/safety.md) ---------------------------------------------
+
+double Turned(const Eigen::Matrix3d& from, const Eigen::Matrix3d& to) {
+  return core::LogSo3<double>(Eigen::Matrix3d(from.transpose() * to)).norm();
+}
+
+// The EMCY codes (and items) the node sent among `frames`.
+std::vector<std::pair<uint16_t, uint8_t>> Emcys(
+    const std::vector<hal::CanFrame>& frames, uint8_t node) {
+  std::vector<std::pair<uint16_t, uint8_t>> out;
+  for (const hal::CanFrame& f : frames) {
+    if (f.id != 0x080u + node) continue;
+    out.emplace_back(static_cast<uint16_t>(f.data[0] | f.data[1] << 8),
+                     f.data[3]);
+  }
+  return out;
+}
+
+bool Sent(const std::vector<std::pair<uint16_t, uint8_t>>& emcys, uint16_t code,
+          uint8_t item) {
+  return std::find(emcys.begin(), emcys.end(), std::make_pair(code, item)) !=
+         emcys.end();
+}
+
+// §2.3's redundancy: the shoulder (6 cables, n = 3) is still tension-closed
+// at home without cable 1 (the rest need a 6.7 : 1 spread, within the
+// bounds from the lower level), so it holds on the other five: EMCY 0xFF10
+// for cable 1, 0x2208 = 1, still Operation enabled, the pose back where it
+// was, every remaining cable taut and none over T_max + 10 %.
+TEST(SafetyTest, TheShoulderHoldsOnFiveCablesWhenOneIsCut) {
+  FakeStorage storage(kStorageBytes);
+  Bench b(core::kShoulder, &storage);
+  b.sim().Start();
+  b.Nmt(0x01);
+  Enable(&b);
+  b.Run(1.0);
+  b.Take();
+  const ModulePlant& plant = b.sim().plant();
+  const Eigen::Matrix3d before = plant.rotation();
+  b.sim().CutAt(b.sim().now_us() + 1000, 0);
+  double worst = 0.0;
+  double peak_n = 0.0;     // the first 0.1 s
+  double settled_n = 0.0;  // after
+  for (int k = 0; k < 1000; ++k) {
+    b.Run(0.001);
+    worst = std::max(worst, Turned(before, plant.rotation()));
+    for (int i = 1; i < plant.cables(); ++i) {
+      double& peak = k < 100 ? peak_n : settled_n;
+      peak = std::max(peak, plant.tension(i));
+    }
+  }
+  std::printf(
+      "shoulder without cable 1: turned %.4f rad at most, tensions "
+      "%.0f N at most in the first 0.1 s, %.0f N after\n",
+      worst, peak_n, settled_n);
+  const auto emcys = Emcys(b.Take(), b.node());
+  EXPECT_TRUE(Sent(emcys, 0xFF10, 1));
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x27u) << "operation enabled";
+  EXPECT_EQ(b.Upload(0x2208, 0), 1u);
+  EXPECT_EQ(b.Upload(0x603F, 0), 0u);
+  EXPECT_LT(worst, 0.05);  // measured 0.02 rad
+  EXPECT_LT(Turned(before, plant.rotation()), 0.005);
+  // A transient of some 10 ms above T_max (measured 262 N) while the
+  // loops take the lost cable's share over; no fault (50 ms persistence).
+  EXPECT_LT(peak_n, 300.0);
+  EXPECT_LT(settled_n, 200.0);
+  for (int i = 1; i < plant.cables(); ++i) {
+    EXPECT_GT(plant.tension(i), 4.0) << "cable " << i + 1;
+  }
+  EXPECT_EQ(plant.torque(0), 0.0) << "the lost cable is unpowered";
+  // It still moves, where the five are closed.
+  const int16_t raw = static_cast<int16_t>(std::lround(0.2 / 1e-4));
+  EXPECT_EQ(b.Download(kJointSetpoint, 2, static_cast<uint16_t>(raw), 2), 0x60);
+  b.Run(2.0);
+  EXPECT_NEAR(plant.joints()(1), 0.2, 0.01);
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x27u) << "operation enabled";
+}
+
+// The elbow's two cables are its minimum (n + 1): without one it has no
+// tension closure, so it quick-stops holding the other (EMCY 0xFF11,
+// 0x603F = 0xFF11, drives on), not a fault with the drives off.
+TEST(SafetyTest, TheElbowQuickStopsWhenACableIsCut) {
+  FakeStorage storage(kStorageBytes);
+  Bench b(core::kElbow, &storage);
+  b.sim().Start();
+  b.Nmt(0x01);
+  Enable(&b);
+  b.Run(1.0);
+  b.Take();
+  b.sim().CutAt(b.sim().now_us() + 1000, 0);
+  b.Run(0.1);
+  const auto emcys = Emcys(b.Take(), b.node());
+  EXPECT_TRUE(Sent(emcys, 0xFF11, 1));
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x07u) << "quick stop active";
+  EXPECT_EQ(b.Upload(0x603F, 0), 0xFF11u);
+  EXPECT_EQ(b.Upload(0x2208, 0), 1u);
+  EXPECT_EQ(b.sim().plant().torque(0), 0.0);
+  EXPECT_GT(b.sim().plant().torque(1), 0.0) << "the other cable held";
+}
+
+// A moment on the platform from outside (--bump-at): the estimate of
+// collision.h recovers it from the tensions (4.1), and the module reacts
+// as 0x20A1 sub 2 says.
+void Bump(Bench* b, double nm) {
+  const Eigen::Vector3d m = b->node() == 2 ? Eigen::Vector3d(0.0, nm, 0.0)
+                                           : Eigen::Vector3d(nm, 0.0, 0.0);
+  b->sim().BumpAt(b->sim().now_us() + 1000, 300000, m);
+}
+
+TEST(SafetyTest, ACollisionQuickStopsTheModuleAndReportsTheMoment) {
+  for (int module : {core::kShoulder, core::kElbow}) {
+    FakeStorage storage(kStorageBytes);
+    Bench b(module, &storage);
+    b.sim().Start();
+    b.Nmt(0x01);
+    // The elbow's loops give way more (one cable each way): a bump that
+    // trips 2 N m would first trip its following error; 1 N m here.
+    const bool elbow = module == core::kElbow;
+    if (elbow) {
+      const float threshold = 1000.0f;
+      uint32_t raw = 0;
+      std::memcpy(&raw, &threshold, sizeof(raw));
+      EXPECT_EQ(b.Download(0x20A1, 1, raw, 4), 0x60);
+    }
+    Enable(&b);
+    b.Run(1.0);
+    b.Take();
+    const double nm = elbow ? 1.5 : 3.0;
+    Bump(&b, nm);
+    b.Run(0.2);
+    const auto emcys = Emcys(b.Take(), b.node());
+    EXPECT_TRUE(Sent(emcys, 0xFF12, 0)) << "module " << module;
+    EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x07u) << "quick stop active";
+    EXPECT_EQ(b.Upload(0x603F, 0), 0xFF12u);
+    // 0x2209 sub 1: the moment applied, N mm (x; the elbow's one DOF, y).
+    const uint32_t bits = b.Upload(0x2209, 1);
+    float estimate = 0.0f;
+    std::memcpy(&estimate, &bits, sizeof(estimate));
+    EXPECT_NEAR(estimate, nm * 1e3, nm * 100.0) << "module " << module;
+  }
+}
+
+TEST(SafetyTest, ACollisionWithYieldLetsThePlatformGiveWay) {
+  FakeStorage storage(kStorageBytes);
+  Bench b(core::kShoulder, &storage);
+  b.sim().Start();
+  b.Nmt(0x01);
+  EXPECT_EQ(b.Download(0x20A1, 2, 1, 1), 0x60);  // yield
+  Enable(&b);
+  b.Run(1.0);
+  b.Take();
+  const ModulePlant& plant = b.sim().plant();
+  const Eigen::Matrix3d before = plant.rotation();
+  Bump(&b, 3.0);
+  b.Run(0.3);
+  const double pushed = Turned(before, plant.rotation());
+  b.Run(1.0);
+  const auto emcys = Emcys(b.Take(), b.node());
+  EXPECT_TRUE(Sent(emcys, 0xFF12, 0));
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x07u) << "quick stop active";
+  // Pushed away, it stays where it was left, the cables taut.
+  EXPECT_GT(pushed, 0.05);
+  EXPECT_NEAR(Turned(before, plant.rotation()), pushed, 0.5 * pushed);
+  for (int i = 0; i < plant.cables(); ++i) {
+    EXPECT_GT(plant.tension(i), 4.0) << "cable " << i + 1;
+  }
+  std::printf("yield: pushed %.3f rad, then %.3f rad\n", pushed,
+              Turned(before, plant.rotation()));
 }
 
 }  // namespace

@@ -77,6 +77,7 @@ void App::OnReset(canopen::ResetKind kind) {
   engaged_count_ = 0;
   reported_ = 0;
   heartbeat_fault_ = false;
+  estop_ = false;
   Reconfigure();
 }
 
@@ -195,6 +196,8 @@ void App::Reconfigure() {
   homing_.Interrupt();
   WriteHome();
   safety_ = SafetyMonitor(p);
+  lost_detector_ = LostCableDetector(p);
+  collision_ = CollisionMonitor(p);
   ApplyInterpolationPeriod();
   ApplyTensionSetpoint();
 }
@@ -330,7 +333,6 @@ void App::ControlStep(uint64_t now_us, uint32_t period_us) {
   const float dt = StepSeconds(now_us, last_control_us_, period_us);
   last_control_us_ = now_us;
   SafetyInputs in;
-  in.estop = board_.estop.Asserted();
   in.heartbeat_fault = heartbeat_fault_;
   // The scheduler counted this step's missed periods before running it.
   const uint32_t overruns = scheduler_.Stats(control_task_id_).overruns;
@@ -354,15 +356,28 @@ void App::ControlStep(uint64_t now_us, uint32_t period_us) {
     in.pose_known = m.fk_ran && !HomingMode();
     in.fk_residual = m.fk_residual;
     in.joints = m.pose_known ? &m.joints : nullptr;
+    // One cable at a time: without it the margins are gone (the remaining
+    // cables may swing slack and be wound in), so a further slack cable is
+    // the tension_low fault.
+    const core::CableMask lost = controller_.lost_cables();
+    const bool taut = in.drives_on && !in.taking_up;
+    const core::CableMask fresh =
+        lost_detector_.Update(m.tension, controller_.following(), lost,
+                              taut && in.position_control && lost == 0, dt);
+    in.lost = static_cast<core::CableMask>(lost | fresh);
+    in.winding = lost_detector_.winding();
+    in.closed = lost == 0 || lost_closed_;
     present = safety_.Check(in, dt);
+    if (fresh != 0 && present == 0) LoseCables(fresh);
+    CheckCollision(taut && in.pose_known && m.pose_known, dt);
     WriteCableTelemetry(m, &values());
     StepHoming(dt);
-  } else {
+  } else if (in.heartbeat_fault) {
     // Without parameters there are no thresholds: only the inputs that
     // need none.
-    if (in.estop) present |= kFaultEStop;
-    if (in.heartbeat_fault) present |= kFaultHeartbeat;
+    present |= kFaultHeartbeat;
   }
+  ApplyEStop(board_.estop.Asserted());
   ReportFaults(drive_.Update(present));
   Actuate(dt);
   WriteStatus();
@@ -373,6 +388,8 @@ void App::Housekeeping(uint64_t /*now_us*/, uint32_t /*period_us*/) {
   controller_.EstimatePose();
   WritePoseTelemetry(controller_.measurement(), &values());
   WriteDistributionTelemetry(controller_, &values());
+  WriteSafetyTelemetry(controller_.lost_cables(), collision_.estimate(),
+                       &values());
 }
 
 void App::Actuate(float dt) {
@@ -395,6 +412,65 @@ void App::Engage() {
     controller_.Resume(RequestedMode());
   } else {
     controller_.Engage(RequestedMode());
+  }
+  // A fresh enable forgets the lost cables (module_controller.h).
+  if (controller_.lost_cables() == 0) {
+    lost_closed_ = true;
+    node_.ClearError(kEmcyCableLost);
+    node_.ClearError(kEmcyCableLostNoClosure);
+  }
+}
+
+void App::ApplyEStop(bool pressed) {
+  drive_.set_enable_inhibited(pressed);
+  if (pressed && !estop_) {
+    node_.RaiseError(kEmcyEstop, kEmcyEstopRegister);
+  } else if (!pressed && estop_) {
+    node_.ClearError(kEmcyEstop);
+  }
+  estop_ = pressed;
+  // Every step while pressed: from Operation enabled the quick stop (11),
+  // from Ready to switch on or Switched on to Switch on disabled (7, 10).
+  if (pressed) drive_.RequestQuickStop(kEmcyEstop);
+}
+
+void App::LoseCables(core::CableMask fresh) {
+  controller_.LoseCables(fresh);
+  lost_closed_ = controller_.RemainingClosed();
+  const uint16_t code = lost_closed_ ? kEmcyCableLost : kEmcyCableLostNoClosure;
+  const uint8_t bits =
+      lost_closed_ ? kEmcyCableLostRegister : kEmcyCableLostNoClosureRegister;
+  for (int i = 0; i < kMaxCables; ++i) {
+    if (!((fresh >> i) & 1u)) continue;
+    node_.RaiseError(code, bits, static_cast<uint8_t>(i + 1),
+                     FloatBits(lost_detector_.travel_mm(i)));
+  }
+  if (!lost_closed_) drive_.RequestQuickStop(code);
+  WriteSafetyTelemetry(controller_.lost_cables(), collision_.estimate(),
+                       &values());
+}
+
+void App::CheckCollision(bool armed, float dt) {
+  // The moment the law expects its cables to exert: under the hybrid law
+  // its D (the known moment and the position cables' estimate), else the
+  // known moment (both are wrench() in a position mode).
+  const core::WrenchVector<float>& expected = controller_.position_control()
+                                                  ? controller_.wrench()
+                                                  : controller_.known_moment();
+  const bool fresh = collision_.Update(controller_.measured_structure(),
+                                       controller_.measurement().tension,
+                                       expected, armed && !HomingMode(), dt);
+  const CollisionReaction reaction =
+      controller_.parameters().safety.collision_reaction;
+  if (fresh && reaction != CollisionReaction::kNone) {
+    node_.RaiseError(kEmcyCollision, kEmcyCollisionRegister, 0,
+                     FloatBits(collision_.magnitude()));
+    if (drive_.RequestQuickStop(kEmcyCollision)) {
+      controller_.Hold();
+      controller_.set_yielding(reaction == CollisionReaction::kYield);
+    }
+  } else if (!collision_.colliding()) {
+    node_.ClearError(kEmcyCollision);
   }
 }
 
@@ -445,7 +521,8 @@ void App::WriteStatus() {
   // that of the heartbeat loss whose 0x6007 reaction the drive is still in
   // (the host reads why a module holds in quick stop), else none.
   const FaultSet latched = drive_.latched();
-  v.error_code = latched != 0 ? FirstFaultCode(latched)
+  v.error_code = latched != 0              ? FirstFaultCode(latched)
+                 : drive_.stop_code() != 0 ? drive_.stop_code()
                  : drive_.connection_aborted()
                      ? Describe(kFaultHeartbeat).emcy_code
                      : uint16_t{0};

@@ -48,8 +48,20 @@ DriveCommand DriveStateMachine::WriteControlword(uint16_t cw) {
   const DriveState before = state_;
   Apply(c);
   // The host moved the drive on: whatever the loss did is behind it.
-  if (state_ != before) connection_aborted_ = false;
+  if (state_ != before) {
+    connection_aborted_ = false;
+    stop_code_ = 0;
+  }
   return c;
+}
+
+bool DriveStateMachine::RequestQuickStop(uint16_t code) {
+  const DriveState before = state_;
+  Apply(DriveCommand::kQuickStop);
+  if (state_ == before) return false;
+  stop_code_ = code;
+  connection_aborted_ = false;
+  return true;
 }
 
 FaultSet DriveStateMachine::AbortConnection(AbortConnectionOption option) {
@@ -72,11 +84,15 @@ FaultSet DriveStateMachine::AbortConnection(AbortConnectionOption option) {
   // reaction.
   const DriveState before = state_;
   Apply(c);
-  if (state_ != before) connection_aborted_ = true;
+  if (state_ != before) {
+    connection_aborted_ = true;
+    stop_code_ = 0;
+  }
   return 0;
 }
 
 void DriveStateMachine::EnterOperationEnabled() {
+  if (enable_inhibited_) return;  // the drive stays where it is
   if (!enable_allowed_) {
     latched_ |= kFaultParameters;
     refused_ |= kFaultParameters;
@@ -144,6 +160,7 @@ FaultSet DriveStateMachine::Latch(FaultSet faults) {
   if (fresh == 0) return 0;
   latched_ = static_cast<FaultSet>(latched_ | fresh);
   connection_aborted_ = false;  // 0x603F names the fault now
+  stop_code_ = 0;
   if (state_ != DriveState::kFault) {
     state_ = DriveState::kFaultReactionActive;  // 13
   }

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <limits>
 
+#include "cdra/app/lost_cable.h"
 #include "cdra/app/null_projector.h"
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/core/module_fk.h"
 #include "cdra/core/module_joints.h"
+#include "cdra/core/tension_closure.h"
 
 namespace cdra::app {
 
@@ -80,8 +82,17 @@ void ModuleController::Sense(const hal::Encoders& encoders,
 }
 
 void ModuleController::EstimatePose() {
+  // Without lost cables, or over the remaining ones while they can fix a
+  // pose (n + 1 of them); fewer leave the last pose standing, unjudged.
+  if (params_.cables() - core::CountCables(lost_) < params_.dof() + 1) {
+    m_.fk_ran = false;
+    return;
+  }
   const core::ModuleFkResult<float> fk =
-      core::SolveModuleFk(geometry_, m_.length, m_.rotation);
+      lost_ == 0
+          ? core::SolveModuleFk(geometry_, m_.length, m_.rotation)
+          : core::SolveModuleFk(RemainingGeometry(geometry_, lost_),
+                                RemainingValues(m_.length, lost_), m_.rotation);
   m_.fk_ran = true;
   m_.pose_known = fk.status == core::FkStatus::kOk;
   if (!m_.pose_known) {
@@ -93,11 +104,15 @@ void ModuleController::EstimatePose() {
   m_.fk_residual = fk.residual;
   measured_structure_ =
       core::Structure(geometry_, core::ComputeCables(geometry_, m_.rotation));
+  DropCables(lost_, &measured_structure_);
 }
 
 void ModuleController::Engage(Mode mode) {
   mode_ = mode;
   hold_ = false;
+  yielding_ = false;
+  lost_ = 0;
+  setpoint_.set_lost(0);
   has_pending_joints_ = false;
   has_pending_lengths_ = false;
   // Mode -3 needs no taut cables to start: its tension loop is the take-up.
@@ -156,6 +171,7 @@ void ModuleController::Resume(Mode mode) {
     return;
   }
   hold_ = false;
+  yielding_ = false;
 }
 
 SetpointResult ModuleController::SetJointTarget(
@@ -212,6 +228,7 @@ void ModuleController::UpdateFeedforward() {
     return;
   }
   structure_ = core::Structure(geometry_, core::ComputeCables(geometry_, R));
+  DropCables(lost_, &structure_);
   const core::StructureMatrix<float>& A = structure_;
   null_projector_ = NullProjector(A);
   // Under the hybrid law the position cables' integral action is the
@@ -220,8 +237,15 @@ void ModuleController::UpdateFeedforward() {
   // which could only carry it down to T_min.
   wrench_ =
       hybrid_now_ ? (known_ + A * loop_.IntegralTensions(m)).eval() : known_;
-  const core::TensionSolution<float> optimum = core::MinimumNormTensions(
+  core::TensionSolution<float> optimum = core::MinimumNormTensions(
       A, wrench_, level, loop_.max_tension(), active_set_);
+  // Without a cable the remaining ones may need a wider spread than the
+  // lower level leaves (the wrist at home: 27 to 1): down to T_min then
+  // (lost_cable.h).
+  if (optimum.status != core::TensionStatus::kOptimal && lost_ != 0) {
+    optimum = core::MinimumNormTensions(A, wrench_, loop_.min_tension(),
+                                        loop_.max_tension(), active_set_);
+  }
   if (optimum.status == core::TensionStatus::kOptimal) {
     feasible_ = true;
     carrying_ = true;
@@ -250,13 +274,17 @@ core::CableVector<float> ModuleController::RigidRates(
 
 bool ModuleController::HybridNow() const {
   return params_.distribution.law == ControlLaw::kHybrid && feasible_ &&
-         !take_up_.active() && conditioning_ > 0.0f;
+         !take_up_.active() && conditioning_ > 0.0f && lost_ == 0;
 }
 
 void ModuleController::Drive(float dt, hal::Motors& motors) {
+  if (hold_ && yielding_) FollowMeasuredPose();
   setpoint_.Step(dt);
   if (position_control()) {
-    following_ = m_.length - setpoint_.lengths();
+    core::CableVector<float> length = m_.length;
+    core::CableVector<float> rate = m_.rate;
+    Neutralise(&length, &rate);
+    following_ = length - setpoint_.lengths();
     UpdateFeedforward();
     hybrid_now_ = HybridNow();
     loop_.set_taking_up(take_up_.active());
@@ -267,8 +295,8 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
                           null_projector_, position, carrying_, dt);
     } else {
       out_ =
-          loop_.Position(m_.length, m_.rate, setpoint_.lengths(),
-                         setpoint_.rates(), feedforward_, null_projector_, dt);
+          loop_.Position(length, rate, setpoint_.lengths(), setpoint_.rates(),
+                         feedforward_, null_projector_, dt);
     }
   } else {
     hybrid_now_ = false;
@@ -276,6 +304,7 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
     out_ = loop_.Tension(m_.tension, m_.rate, tension_target_, dt);
   }
   for (int i = 0; i < out_.tension.size(); ++i) {
+    if ((lost_ >> i) & 1u) out_.tension(i) = 0.0f;  // unpowered
     motors.SetTorque(i, units_.MotorTorque(out_.tension(i)));
   }
   if (take_up_.Step(m_.tension, m_.rate, loop_.min_tension(), dt)) {
@@ -306,6 +335,39 @@ bool ModuleController::target_reached() const {
 
 bool ModuleController::limited() const {
   return out_.speed_limited || out_.tension_limited || setpoint_.limited();
+}
+
+void ModuleController::LoseCables(core::CableMask lost) {
+  lost_ = static_cast<core::CableMask>(lost_ | lost);
+  setpoint_.set_lost(lost_);
+  EstimatePose();  // the pose of the remaining cables, at once
+}
+
+bool ModuleController::RemainingClosed() const {
+  if (m_.fk_ran && m_.pose_known) {
+    return core::IsTensionClosed(measured_structure_);
+  }
+  core::StructureMatrix<float> A = structure_;
+  DropCables(lost_, &A);
+  return core::IsTensionClosed(A);
+}
+
+void ModuleController::Neutralise(core::CableVector<float>* length,
+                                  core::CableVector<float>* rate) const {
+  for (int i = 0; i < length->size(); ++i) {
+    if (!((lost_ >> i) & 1u)) continue;
+    (*length)(i) = setpoint_.lengths()(i);
+    (*rate)(i) = setpoint_.rates()(i);
+  }
+}
+
+void ModuleController::FollowMeasuredPose() {
+  // The integrators stay: under gravity they carry the load.
+  if (setpoint_.joint_mode() && m_.pose_known) {
+    setpoint_.ResetJoints(m_.joints);
+  } else if (!setpoint_.joint_mode()) {
+    setpoint_.ResetLengths(m_.length);
+  }
 }
 
 }  // namespace cdra::app

@@ -6,6 +6,7 @@ namespace cdra::app {
 
 bool IsConfigurationIndex(uint16_t index) {
   return (index >= od::kModuleIndex && index <= od::kPositionLoopOutputIndex) ||
+         (index >= od::kLostCableIndex && index <= od::kCollisionIndex) ||
          (index >= od::kHomeEncoderCountsIndex &&
           index <= od::kHomingTensionGainIndex &&
           index != od::kHomingResultIndex);
@@ -70,6 +71,10 @@ Parameters ReadParameters(const od::Storage& v) {
   p.take_up = {tu.taut_tension_fraction, tu.rest_speed, tu.hold_time,
                tu.timeout};
   p.output = {v.position_loop_output.tension_slew_limit};
+  p.safety = {v.lost_cable.wind_in_travel, v.lost_cable.persistence,
+              v.collision.threshold,
+              static_cast<CollisionReaction>(v.collision.reaction),
+              v.collision.persistence};
   return p;
 }
 
@@ -136,6 +141,15 @@ void WritePoseTelemetry(const ModuleMeasurement& m, od::Storage* v) {
 void WriteDistributionTelemetry(const ModuleController& c, od::Storage* v) {
   v->position_cables = c.position_cables();
   v->position_conditioning = c.conditioning();
+}
+
+void WriteSafetyTelemetry(core::CableMask lost,
+                          const core::WrenchVector<float>& moment,
+                          od::Storage* v) {
+  v->lost_cables = lost;
+  for (int k = 0; k < 3; ++k) {
+    v->estimated_external_moment[k] = k < moment.size() ? moment(k) : 0.0f;
+  }
 }
 
 }  // namespace cdra::app

@@ -124,6 +124,16 @@ ParamError CheckOutput(const OutputParams& o) {
   return ok ? ParamError::kOk : ParamError::kOutput;
 }
 
+ParamError CheckSafety(const SafetyParams& s) {
+  const bool ok =
+      Positive(s.lost_travel_mm) && Finite(s.lost_travel_mm) &&
+      NonNegative(s.lost_persist_s) && Positive(s.collision_threshold_nmm) &&
+      Finite(s.collision_threshold_nmm) &&
+      s.collision_reaction <= CollisionReaction::kQuickStop &&
+      NonNegative(s.collision_persist_s) && Finite(s.collision_persist_s);
+  return ok ? ParamError::kOk : ParamError::kSafety;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -157,6 +167,9 @@ const char* ToString(ParamError e) {
     case ParamError::kOutput:
       return "position loop output (0x2084): a slew limit below 0 or not "
              "finite";
+    case ParamError::kSafety:
+      return "lost cable, collision (0x20A0, 0x20A1): a travel or threshold "
+             "not above 0, a reaction above 2, or a persistence below 0";
   }
   return "unknown";
 }
@@ -181,6 +194,7 @@ ParamError Validate(const Parameters& p) {
     e = CheckTakeUp(p.take_up, p.faults.low_tension_fraction);
   }
   if (e == ParamError::kOk) e = CheckOutput(p.output);
+  if (e == ParamError::kOk) e = CheckSafety(p.safety);
   return e;
 }
 

@@ -35,11 +35,13 @@ FaultDetail SafetyMonitor::Detail(Fault f) const {
 }
 
 void SafetyMonitor::CheckTension(const core::CableVector<float>& t,
-                                 bool low_armed, float dt, FaultSet* present) {
+                                 bool low_armed, core::CableMask lost, float dt,
+                                 FaultSet* present) {
   for (int i = 0; i < t.size() && i < kMaxCables; ++i) {
+    const bool checked = !((lost >> i) & 1u);
     // NaN (a dead ADC) counts as out of bounds on both sides.
-    const bool low = low_armed && !(t(i) >= low_n_);
-    const bool high = !(t(i) <= high_n_);
+    const bool low = checked && low_armed && !(t(i) >= low_n_);
+    const bool high = checked && !(t(i) <= high_n_);
     low_time_[i] = low ? low_time_[i] + dt : 0.0f;
     high_time_[i] = high ? high_time_[i] + dt : 0.0f;
     const auto item = static_cast<uint8_t>(i + 1);
@@ -106,18 +108,19 @@ void SafetyMonitor::CheckOverrun(uint32_t missed, bool drives_on,
 
 FaultSet SafetyMonitor::Check(const SafetyInputs& in, float dt) {
   FaultSet present = 0;
-  if (in.estop) present |= kFaultEStop;
   if (in.heartbeat_fault) present |= kFaultHeartbeat;
   CheckOverrun(in.missed_periods, in.drives_on, &present);
   if (in.tension != nullptr) {
-    CheckTension(*in.tension, in.operation_enabled && !in.taking_up, dt,
-                 &present);
+    CheckTension(*in.tension, in.operation_enabled && !in.taking_up, in.lost,
+                 dt, &present);
     CheckTakeUp(*in.tension, in.drives_on && in.taking_up, dt, &present);
   }
-  if (in.drives_on && in.position_control && !in.taking_up &&
+  if (in.drives_on && in.position_control && !in.taking_up && in.closed &&
       in.following != nullptr) {
     const core::CableVector<float>& e = *in.following;
+    const auto skip = static_cast<unsigned>(in.lost | in.winding);
     for (int i = 0; i < e.size(); ++i) {
+      if ((skip >> i) & 1u) continue;
       if (!(std::fabs(e(i)) <= following_mm_)) {
         present |= kFaultFollowing;
         Record(kFaultFollowing, static_cast<uint8_t>(i + 1), e(i));
@@ -131,7 +134,8 @@ FaultSet SafetyMonitor::Check(const SafetyInputs& in, float dt) {
     // Only a taut module's residual says its sensors disagree: with the drives
     // off, or still taking up, the cables may be slack and fit no rigid pose
     // (a latched fault could then never be reset).
-    if (driven_s_ >= residual_settle_s_ && !(in.fk_residual <= residual_mm_)) {
+    if (driven_s_ >= residual_settle_s_ && in.closed && in.winding == 0 &&
+        !(in.fk_residual <= residual_mm_)) {
       present |= kFaultFkResidual;
       Record(kFaultFkResidual, 0, in.fk_residual);
     }

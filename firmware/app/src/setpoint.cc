@@ -81,7 +81,11 @@ SetpointResult SetpointGenerator::CheckJointTarget(
   }
   const core::CableState<float> cables =
       core::ComputeCables(geometry_, core::ModuleRotation(geometry_, q));
-  if (!core::IsTensionClosed(core::Structure(geometry_, cables))) {
+  core::StructureMatrix<float> A = core::Structure(geometry_, cables);
+  for (int i = 0; i < A.cols(); ++i) {
+    if ((lost_ >> i) & 1u) A.col(i).setZero();
+  }
+  if (!core::IsTensionClosed(A)) {
     return SetpointResult::kNotTensionClosed;
   }
   return SetpointResult::kAccepted;

@@ -171,7 +171,11 @@ TEST(App, CorruptStorageIsReportedAndDefaultsLoad) {
   EXPECT_EQ(h.app->parameter_error(), ParamError::kOk);
 }
 
-TEST(App, TheEStopFaultsUntilReleasedAndReset) {
+// The e-stop is a quick stop that holds the cables (docs/safety.md): EMCY
+// 0xFF06 once, Quick stop active with the drives on, 0x603F = 0xFF06; an
+// enable is refused while it is pressed; released, the EMCY ends and an
+// enable resumes (16).
+TEST(App, TheEStopQuickStopsHoldingTheCablesUntilReleased) {
   AppHarness h(1);
   h.Boot();
   h.Enable();
@@ -179,19 +183,22 @@ TEST(App, TheEStopFaultsUntilReleasedAndReset) {
   const size_t before = h.can.sent.size();
   h.estop.asserted = true;
   h.Run(2);
-  EXPECT_FALSE(h.motors.enabled);
-  EXPECT_EQ(Masked(h.Statusword()), 0x0208);
+  EXPECT_TRUE(h.motors.enabled);
+  EXPECT_EQ(Masked(h.Statusword()), 0x0217);  // quick stop active
+  EXPECT_EQ(h.Read(0x603F, 0), 0xFF06u);
   const std::vector<testing::SentFrame> emcy = h.SentWithId(0x81, before);
   ASSERT_EQ(emcy.size(), 1u);
   EXPECT_EQ(testing::Hex(emcy[0].frame), "06FF810000000000");  // errors.yaml
-  // A reset while the button is still pressed changes nothing.
-  h.Controlword(0x80);
-  EXPECT_EQ(Masked(h.Statusword()), 0x0208);
+  h.Controlword(0x0F);  // pressed: no enable
+  h.Run(2);
+  EXPECT_EQ(Masked(h.Statusword()), 0x0217);
+  EXPECT_TRUE(h.motors.enabled);
   h.estop.asserted = false;
   h.Run(2);
-  h.Controlword(0x00);
-  h.Controlword(0x80);
-  EXPECT_EQ(Masked(h.Statusword()), 0x0240);
+  h.Controlword(0x07);
+  h.Controlword(0x0F);
+  h.Run(2);
+  EXPECT_EQ(Masked(h.Statusword()), 0x0237);  // operation enabled
   h.Run(60);  // the EMCY inhibit time (0x1015: 50 ms) spaces the frames
   const std::vector<uint16_t> codes = h.EmcyCodes(before);
   ASSERT_EQ(codes.size(), 2u);
@@ -199,11 +206,22 @@ TEST(App, TheEStopFaultsUntilReleasedAndReset) {
   EXPECT_EQ(h.Read(0x1001, 0), 0u);
 }
 
-// A control step that misses its deadlines (the main loop stalled: here
-// the clock jumps with no step) is the fault loop_overrun past the budget
-// of 0x2080: the drives go off as for every fault, with EMCY 0x6100 naming
-// the missed periods, and a fault reset clears it at once. A stall within
-// the budget is no fault.
+// With the drives off the e-stop takes Switched on to Switch on disabled
+// (10), and nothing enables while it is pressed.
+TEST(App, TheEStopKeepsTheDrivesOffWhilePressed) {
+  AppHarness h(1);
+  h.Boot();
+  h.Controlword(0x06);
+  h.Controlword(0x07);
+  h.estop.asserted = true;
+  h.Run(2);
+  EXPECT_EQ(Masked(h.Statusword()), 0x0240);
+  h.Controlword(0x06);
+  h.Controlword(0x0F);
+  h.Run(2);
+  EXPECT_FALSE(h.motors.enabled);
+}
+
 TEST(App, AStalledControlStepIsALoopOverrunFault) {
   AppHarness h(1);
   h.Boot();

@@ -51,11 +51,11 @@ void Reach(AppHarness& h, const std::string& state) {
       h.Enable();
       h.Controlword(0x02);
       break;
-    case DriveState::kFault:  // a latched fault: the e-stop, pressed once
-      h.estop.asserted = true;
+    case DriveState::kFault:  // a latched fault: a 40 ms stall (0x6100)
+      h.Enable();
+      h.Run(2);
+      h.clock.Advance(40'000);
       h.Run(3);
-      h.estop.asserted = false;
-      h.Run(1);
       break;
     default:
       break;

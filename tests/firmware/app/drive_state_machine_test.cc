@@ -67,11 +67,11 @@ DriveStateMachine In(S target) {
       m.WriteControlword(kQuickStop);
       break;
     case S::kFaultReactionActive:
-      m.Update(kFaultEStop);
+      m.Update(kFaultTensionHigh);
       break;
     case S::kFault:
-      m.Update(kFaultEStop);
-      m.Update(kFaultEStop);
+      m.Update(kFaultTensionHigh);
+      m.Update(kFaultTensionHigh);
       break;
     default:
       break;
@@ -219,13 +219,14 @@ TEST(DriveStateMachine, ResetNeedsARisingEdge) {
 
 TEST(DriveStateMachine, AResetClearsOnlyTheFaultsThatAreGone) {
   DriveStateMachine m = In(S::kOperationEnabled);
-  m.Update(kFaultFollowing | kFaultEStop);
-  m.Update(kFaultEStop);  // the following error is gone, the e-stop is not
+  m.Update(kFaultFollowing | kFaultTensionHigh);
+  // The following error is gone, the overload is not.
+  m.Update(kFaultTensionHigh);
   m.WriteControlword(kFaultReset);
   EXPECT_EQ(m.state(), S::kFault);
-  EXPECT_EQ(m.latched(), kFaultEStop);
+  EXPECT_EQ(m.latched(), kFaultTensionHigh);
   // A new fault while in Fault is latched and reported, no new reaction.
-  EXPECT_EQ(m.Update(kFaultEStop | kFaultHeartbeat), kFaultHeartbeat);
+  EXPECT_EQ(m.Update(kFaultTensionHigh | kFaultHeartbeat), kFaultHeartbeat);
   EXPECT_EQ(m.state(), S::kFault);
   m.Update(0);
   m.WriteControlword(0);
@@ -315,7 +316,7 @@ TEST(DriveStateMachine, AbortConnectionReactsAsTheOptionCodeSays) {
     EXPECT_EQ(m.state(), r.to)
         << ToString(r.from) << " option " << static_cast<int>(r.option);
     EXPECT_EQ(m.connection_aborted(), r.aborted) << ToString(r.from);
-    EXPECT_EQ(m.latched(), r.from == S::kFault ? kFaultEStop : 0);
+    EXPECT_EQ(m.latched(), r.from == S::kFault ? kFaultTensionHigh : 0);
   }
 }
 
@@ -409,6 +410,39 @@ TEST(DriveStateMachine, AFaultAfterTheAbortEndsIt) {
 }
 
 // The statuswords of protocol/vectors/drive.jsonl (mask 0x027F).
+// The application's quick stop (the e-stop, a lost cable without closure,
+// a collision): 11 from Operation enabled, the cause kept for 0x603F until
+// the host moves the drive on; while inhibited, no enable.
+TEST(DriveStateMachine, TheApplicationsQuickStopKeepsItsCause) {
+  DriveStateMachine m = In(S::kOperationEnabled);
+  EXPECT_TRUE(m.RequestQuickStop(0xFF06));
+  EXPECT_EQ(m.state(), S::kQuickStopActive);
+  EXPECT_TRUE(m.DrivesEnabled());
+  EXPECT_EQ(m.stop_code(), 0xFF06);
+  EXPECT_FALSE(m.RequestQuickStop(0xFF12));  // already there
+  EXPECT_EQ(m.stop_code(), 0xFF06);
+  m.set_enable_inhibited(true);
+  m.WriteControlword(kEnable);
+  EXPECT_EQ(m.state(), S::kQuickStopActive);
+  EXPECT_EQ(m.stop_code(), 0xFF06);
+  m.set_enable_inhibited(false);
+  m.WriteControlword(kSwitchOn);
+  m.WriteControlword(kEnable);  // 16
+  EXPECT_EQ(m.state(), S::kOperationEnabled);
+  EXPECT_TRUE(m.resumed_from_quick_stop());
+  EXPECT_EQ(m.stop_code(), 0);
+}
+
+TEST(DriveStateMachine, TheApplicationsQuickStopWithTheDrivesOff) {
+  DriveStateMachine m = In(S::kSwitchedOn);
+  EXPECT_TRUE(m.RequestQuickStop(0xFF06));  // 10
+  EXPECT_EQ(m.state(), S::kSwitchOnDisabled);
+  EXPECT_FALSE(m.RequestQuickStop(0xFF06));
+  DriveStateMachine f = In(S::kFault);
+  EXPECT_FALSE(f.RequestQuickStop(0xFF06));
+  EXPECT_EQ(f.state(), S::kFault);
+}
+
 TEST(DriveStateMachine, StatuswordsOfTheProtocolVectors) {
   EXPECT_EQ(In(S::kSwitchOnDisabled).Statusword({}) & 0x027F, 0x0240);
   EXPECT_EQ(In(S::kReadyToSwitchOn).Statusword({}) & 0x027F, 0x0221);

@@ -97,7 +97,7 @@ TEST(Faults, MatchTheirDeclarationInErrorsYaml) {
 TEST(Faults, TheFirstLatchedFaultIsTheErrorCode) {
   EXPECT_EQ(FirstFaultCode(0), 0);
   EXPECT_EQ(FirstFaultCode(kFaultFollowing), 0x8611);
-  EXPECT_EQ(FirstFaultCode(kFaultFollowing | kFaultEStop), 0xFF06);
+  EXPECT_EQ(FirstFaultCode(kFaultFollowing | kFaultTensionHigh), 0xFF01);
 }
 
 }  // namespace

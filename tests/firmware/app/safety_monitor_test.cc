@@ -45,14 +45,34 @@ TEST(SafetyMonitor, NothingIsWrongInNormalOperation) {
   for (int k = 0; k < 1000; ++k) EXPECT_EQ(s.Check(x.in, kDt), 0);
 }
 
-TEST(SafetyMonitor, EStopAndHeartbeatAreImmediate) {
+TEST(SafetyMonitor, TheHeartbeatIsImmediate) {
   SafetyMonitor s(FactoryParameters(testing::kShoulder));
   Inputs x(6);
-  x.in.estop = true;
-  EXPECT_EQ(s.Check(x.in, kDt), kFaultEStop);
-  x.in.estop = false;
   x.in.heartbeat_fault = true;
   EXPECT_EQ(s.Check(x.in, kDt), kFaultHeartbeat);
+}
+
+// A lost cable is checked no more; a cable being wound in (lost_cable.h) is
+// no following error and no FK residual; nor is anything of a module
+// without closure, quick-stopped.
+TEST(SafetyMonitor, LostWindingAndUnclosedCablesAreNotJudged) {
+  SafetyMonitor s(FactoryParameters(testing::kShoulder));
+  Inputs x(6);
+  x.tension(0) = 0.0f;
+  x.following(0) = -30.0f;
+  x.in.lost = 1u << 0;
+  for (int k = 0; k < 100; ++k) EXPECT_EQ(s.Check(x.in, kDt), 0);
+  x.in.lost = 0;
+  x.in.winding = 1u << 0;
+  x.in.fk_residual = 10.0f;
+  EXPECT_EQ(s.Check(x.in, kDt), 0);  // the low tension not yet 50 ms
+  x.in.winding = 0;
+  x.in.closed = false;
+  x.tension(0) = 24.5f;
+  // Past the FK residual's settling time (0x2082 sub 5, 0.5 s).
+  for (int k = 0; k < 600; ++k) EXPECT_EQ(s.Check(x.in, kDt), 0);
+  x.in.closed = true;
+  EXPECT_EQ(s.Check(x.in, kDt), kFaultFollowing | kFaultFkResidual);
 }
 
 // Above 1.1 T_max for 50 ms: one noisy sample is no fault, a held overload

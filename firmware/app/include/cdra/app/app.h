@@ -25,8 +25,10 @@
 
 #include <cstdint>
 
+#include "cdra/app/collision.h"
 #include "cdra/app/drive_state_machine.h"
 #include "cdra/app/homing.h"
+#include "cdra/app/lost_cable.h"
 #include "cdra/app/module_controller.h"
 #include "cdra/app/od_binding.h"
 #include "cdra/app/safety_monitor.h"
@@ -60,6 +62,7 @@ class App : public canopen::NodeListener {
   const DriveStateMachine& drive() const { return drive_; }
   const ModuleController& controller() const { return controller_; }
   const Homing& homing() const { return homing_; }
+  const CollisionMonitor& collision() const { return collision_; }
   const Scheduler& scheduler() const { return scheduler_; }
   canopen::Node& node() { return node_; }
   od::Storage& values() { return dictionary_.values(); }
@@ -117,6 +120,14 @@ class App : public canopen::NodeListener {
   void Actuate(float dt);
   // Starts the controller for a new entry into Operation enabled.
   void Engage();
+  // The e-stop input (docs/safety.md): a quick stop with the cables held,
+  // EMCY 0xFF06 while pressed, no enable until released.
+  void ApplyEStop(bool pressed);
+  // Cables newly judged lost: degraded mode on the rest if they are
+  // tension-closed, else a quick stop (lost_cable.h).
+  void LoseCables(core::CableMask fresh);
+  // The collision check of one control step (collision.h).
+  void CheckCollision(bool armed, float dt);
   void ReportFaults(FaultSet fresh);
   void ClearReportedFaults(FaultSet cleared);
   void WriteStatus();
@@ -135,6 +146,10 @@ class App : public canopen::NodeListener {
   bool homing_start_bit_ = false;  // controlword bit 4 as last written
   bool homing_gains_ = false;      // the controller runs with 0x2093
   SafetyMonitor safety_;
+  LostCableDetector lost_detector_;
+  bool lost_closed_ = true;  // the remaining cables are tension-closed
+  CollisionMonitor collision_;
+  bool estop_ = false;  // the e-stop input as last seen
   ParamError param_error_ = ParamError::kModule;
   bool heartbeat_fault_ = false;  // lost, with 0x6007 = 1 (a fault)
   bool started_ = false;

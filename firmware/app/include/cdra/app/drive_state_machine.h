@@ -40,6 +40,15 @@
 // moves it on: from Quick stop active, enable operation (16) resumes from
 // the held pose.
 //
+// Quick stop from the application (RequestQuickStop): the e-stop input, a
+// lost cable without tension closure on the rest, a collision (safety.md)
+// stop the module the way a lost host does by default: the quick stop
+// command (11 from Operation enabled; 7 or 10 where the drives are off),
+// with the cause's EMCY code kept for 0x603F until the host moves the
+// drive on. While an input inhibits enabling (the e-stop pressed,
+// set_enable_inhibited), an enable command is ignored: the drive stays
+// where it is.
+//
 // Faults are latched: each fault bit stays set until a fault reset finds
 // its cause gone. A reset while some cause persists clears the others and
 // stays in Fault. A command that would enter Operation enabled while the
@@ -160,6 +169,16 @@ class DriveStateMachine {
   // the host is back. Returns the faults latched by this call (for EMCY).
   FaultSet AbortConnection(AbortConnectionOption option);
 
+  // The application stops the module by the quick stop command (11, or 7
+  // or 10 with the drives off) for the cause `code` (an EMCY code, kept for
+  // 0x603F while the drive stays there). Returns whether the state changed.
+  bool RequestQuickStop(uint16_t code);
+  // The cause of the last RequestQuickStop while the drive is still where
+  // it took it (no controlword or fault moved it since), else 0.
+  uint16_t stop_code() const { return stop_code_; }
+  // While inhibited, enable commands are ignored (the e-stop is pressed).
+  void set_enable_inhibited(bool inhibited) { enable_inhibited_ = inhibited; }
+
   // Whether the drive is where the last abort connection's command took
   // it, no controlword or fault having moved it since (0x603F then names
   // the loss).
@@ -200,6 +219,8 @@ class DriveStateMachine {
   FaultSet refused_ = 0;  // latched by a refused enable, not yet reported
   bool enable_allowed_ = true;
   bool connection_aborted_ = false;
+  uint16_t stop_code_ = 0;
+  bool enable_inhibited_ = false;
   bool resumed_ = false;
   uint32_t enable_count_ = 0;
 };

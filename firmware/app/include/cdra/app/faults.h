@@ -13,20 +13,19 @@ namespace cdra::app {
 
 // One bit per fault, so several can be latched at once.
 enum Fault : uint16_t {
-  kFaultEStop = 1u << 0,        // the emergency-stop input
-  kFaultHeartbeat = 1u << 1,    // the host's heartbeat timed out
-  kFaultTensionHigh = 1u << 2,  // a measured tension above the maximum
-  kFaultTensionLow = 1u << 3,   // a measured tension below the minimum
-  kFaultFkResidual = 1u << 4,   // cable lengths that fit no rigid pose
-  kFaultJointLimit = 1u << 5,   // a measured joint angle out of its limits
-  kFaultFollowing = 1u << 6,    // a cable's length error too large
-  kFaultParameters = 1u << 7,   // enable asked with an unusable config
-  kFaultLoopOverrun = 1u << 8,  // the control step missed its deadlines
+  kFaultHeartbeat = 1u << 0,    // the host's heartbeat timed out
+  kFaultTensionHigh = 1u << 1,  // a measured tension above the maximum
+  kFaultTensionLow = 1u << 2,   // a measured tension below the minimum
+  kFaultFkResidual = 1u << 3,   // cable lengths that fit no rigid pose
+  kFaultJointLimit = 1u << 4,   // a measured joint angle out of its limits
+  kFaultFollowing = 1u << 5,    // a cable's length error too large
+  kFaultParameters = 1u << 6,   // enable asked with an unusable config
+  kFaultLoopOverrun = 1u << 7,  // the control step missed its deadlines
 };
 
 using FaultSet = uint16_t;
 
-inline constexpr int kFaultCount = 9;
+inline constexpr int kFaultCount = 8;
 
 inline constexpr Fault FaultBit(int k) { return static_cast<Fault>(1u << k); }
 
@@ -38,8 +37,6 @@ struct FaultInfo {
 
 constexpr FaultInfo Describe(Fault f) {
   switch (f) {
-    case kFaultEStop:
-      return {canopen::kEmcyEstop, canopen::kEmcyEstopRegister, "estop"};
     case kFaultHeartbeat:
       return {canopen::kEmcyHeartbeatLost, canopen::kEmcyHeartbeatLostRegister,
               "heartbeat_lost"};
@@ -69,6 +66,16 @@ constexpr FaultInfo Describe(Fault f) {
 }
 
 // Non-fault EMCY codes the application raises (errors.yaml, fault: false).
+// The e-stop, a lost cable and a collision stop the module by a quick stop
+// (its cables held), not by a fault.
+using canopen::kEmcyCableLost;
+using canopen::kEmcyCableLostNoClosure;
+using canopen::kEmcyCableLostNoClosureRegister;
+using canopen::kEmcyCableLostRegister;
+using canopen::kEmcyCollision;
+using canopen::kEmcyCollisionRegister;
+using canopen::kEmcyEstop;
+using canopen::kEmcyEstopRegister;
 using canopen::kEmcySetpointRejected;
 using canopen::kEmcySetpointRejectedRegister;
 using canopen::kEmcyStorageInvalid;

@@ -161,7 +161,34 @@ class ModuleController {
   bool target_reached() const;
   bool limited() const;
 
+  // Lost cables (lost_cable.h): from now on the module runs on the others:
+  // the optimum over the remaining columns of A, every remaining cable on
+  // position (the hybrid law's choice is not made without a cable), the
+  // lost ones unpowered and out of the loops, the FK over the remaining
+  // cables, setpoints checked for closure on them. A fresh Engage (a new
+  // enable) forgets them.
+  void LoseCables(core::CableMask lost);
+  core::CableMask lost_cables() const { return lost_; }
+  // Whether the remaining cables are tension-closed (§4.3.3) at the
+  // measured pose (the reference's while no pose is known).
+  bool RemainingClosed() const;
+  // A at the measured pose, the lost cables' columns zero (collision.h).
+  const core::StructureMatrix<float>& measured_structure() const {
+    return measured_structure_;
+  }
+  // In a hold (quick stop), whether the reference follows the measured
+  // pose (a collision's yield, collision.h) instead of staying; Resume and
+  // Engage end it.
+  void set_yielding(bool yielding) { yielding_ = yielding; }
+  bool yielding() const { return yielding_; }
+
  private:
+  // The loops' inputs of the lost cables made neutral (no error, no rate),
+  // so that they neither act nor clip; their outputs are then dropped.
+  void Neutralise(core::CableVector<float>* length,
+                  core::CableVector<float>* rate) const;
+  // The hold follows the measured pose (yield).
+  void FollowMeasuredPose();
   Parameters params_{};
   core::ModuleGeometry<float> geometry_;
   CableUnits units_;
@@ -213,6 +240,8 @@ class ModuleController {
   // reference moves little in 1 ms).
   core::TensionBound active_set_[core::kMaxCables] = {};
   CableLoopOutput out_;
+  core::CableMask lost_ = 0;
+  bool yielding_ = false;
 };
 
 }  // namespace cdra::app

@@ -11,6 +11,8 @@
 #include "cdra/app/module_controller.h"
 #include "cdra/app/parameters.h"
 #include "cdra/canopen/generated/cdra_od.h"
+#include "cdra/core/null_space.h"
+#include "cdra/core/position_cables.h"
 #include "cdra/core/types.h"
 
 namespace cdra::app {
@@ -43,6 +45,11 @@ void WriteCableTelemetry(const ModuleMeasurement& m, od::Storage* v);
 void WritePoseTelemetry(const ModuleMeasurement& m, od::Storage* v);
 // 0x2204, 0x2205: the position cables and the conditioning of N_force.
 void WriteDistributionTelemetry(const ModuleController& c, od::Storage* v);
+
+// 0x2208, 0x2209: the lost cables and the estimated external moment (N mm).
+void WriteSafetyTelemetry(core::CableMask lost,
+                          const core::WrenchVector<float>& moment,
+                          od::Storage* v);
 
 // Scaled integers, saturating; NaN gives 0 (signed) or the maximum
 // (unsigned: an FK residual of "no pose").

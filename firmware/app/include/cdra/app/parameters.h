@@ -153,6 +153,22 @@ struct OutputParams {
   float tension_slew_n_per_s;
 };
 
+// 0x20A0, 0x20A1: the lost-cable and collision checks (lost_cable.h,
+// collision.h, docs/safety.md).
+enum class CollisionReaction : uint8_t {
+  kNone = 0,       // estimated and reported (0x2209), no reaction
+  kYield = 1,      // quick stop, the hold following the measured pose
+  kQuickStop = 2,  // quick stop, the hold where the reference was
+};
+
+struct SafetyParams {
+  float lost_travel_mm;           // wound in past the reference: lost
+  float lost_persist_s;           // low tension this long, and wound in
+  float collision_threshold_nmm;  // |estimated external moment|, N mm
+  CollisionReaction collision_reaction;
+  float collision_persist_s;  // above the threshold this long
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -166,6 +182,7 @@ struct Parameters {
   FaultThresholdParams faults;
   TakeUpParams take_up;
   OutputParams output;
+  SafetyParams safety;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -197,6 +214,8 @@ enum class ParamError : uint8_t {
   kTakeUp,  // not low-tension fraction < taut fraction <= 1, a rest speed
             // <= 0, or not 0 <= hold time < timeout
   kOutput,  // a negative or non-finite slew limit
+  kSafety,  // a non-positive travel or threshold, an unknown reaction, a
+            // negative persistence
 };
 
 const char* ToString(ParamError e);

@@ -13,6 +13,13 @@
 //   collision), held tension_persist_s: one noisy sample is no fault.
 // - following error: |l - l_ref| above 0x2060 sub 3 on any position-
 //   controlled cable while the drives are on.
+// - lost cables (lost_cable.h) are checked no more; a cable being wound in
+//   without load (`winding` : low tension, shorter than its reference) is
+//   no following error and its lengths no FK residual while the tension
+//   persistence decides whether it is lost or a tension_low fault; and a
+//   module whose remaining cables are not tension-closed (`closed` false,
+//   quick-stopped) cannot hold its pose, so its following error and FK
+//   residual are not judged.
 // - FK residual (fk_result.h): the redundant cables disagree with every
 //   rigid pose by more than 0x2060 sub 4, or no pose fits at all; judged
 //   once the drives have been on past any take-up for residual_settle_s
@@ -41,12 +48,13 @@
 #include "cdra/app/faults.h"
 #include "cdra/app/parameters.h"
 #include "cdra/app/take_up.h"
+#include "cdra/core/position_cables.h"
 #include "cdra/core/types.h"
 
 namespace cdra::app {
 
+// The e-stop is no fault: it quick-stops the module (app.h).
 struct SafetyInputs {
-  bool estop = false;
   // The host heartbeat is lost and 0x6007 made that a fault (option 1);
   // its other options are no fault (drive_state_machine.h).
   bool heartbeat_fault = false;
@@ -62,6 +70,9 @@ struct SafetyInputs {
   // Control periods that went by without a control step since the previous
   // step (the scheduler's overruns, scheduler.h).
   uint32_t missed_periods = 0;
+  core::CableMask lost = 0;     // not checked at all
+  core::CableMask winding = 0;  // no following error, no FK residual
+  bool closed = true;           // the remaining cables are tension-closed
 };
 
 // What an EMCY carries besides its code (errors.yaml emcy_frame): the cable
@@ -83,8 +94,8 @@ class SafetyMonitor {
   FaultDetail Detail(Fault f) const;
 
  private:
-  void CheckTension(const core::CableVector<float>& t, bool low_armed, float dt,
-                    FaultSet* present);
+  void CheckTension(const core::CableVector<float>& t, bool low_armed,
+                    core::CableMask lost, float dt, FaultSet* present);
   void CheckJoints(const core::JointVector<float>& q, FaultSet* present);
   void CheckTakeUp(const core::CableVector<float>& t, bool taking_up, float dt,
                    FaultSet* present);

@@ -13,6 +13,7 @@
 #define CDRA_APP_SETPOINT_H_
 
 #include "cdra/core/module.h"
+#include "cdra/core/position_cables.h"
 #include "cdra/core/types.h"
 
 namespace cdra::app {
@@ -37,6 +38,9 @@ class SetpointGenerator {
       : geometry_(g), limits_(l) {}
 
   void set_interpolation(float seconds) { limits_.interpolation_s = seconds; }
+  // Lost cables (lost_cable.h): the closure check of a joint target is on
+  // the remaining ones.
+  void set_lost(core::CableMask lost) { lost_ = lost; }
 
   // Starts following joint setpoints from the measured pose q (on enable,
   // or on switching to mode -1): the target is q, so nothing moves.
@@ -95,6 +99,7 @@ class SetpointGenerator {
   core::CableVector<float> l_rate_;
   bool at_target_ = true;
   bool limited_ = false;
+  core::CableMask lost_ = 0;
 };
 
 }  // namespace cdra::app
