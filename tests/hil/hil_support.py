@@ -273,7 +273,15 @@ NODES = (1, 2, 3)
 
 # The cdra-sim options that make a fault happen (boards/sim/README.md), each with a value: a
 # power cycle drops them unless asked for again.
-TEST_OPTIONS = (b"--stall-at", b"--stall-ms")
+TEST_OPTIONS = (
+    b"--stall-at",
+    b"--stall-ms",
+    b"--cut-cable",
+    b"--cut-at",
+    b"--bump-at",
+    b"--bump-nm",
+    b"--bump-ms",
+)
 
 
 def _without_test_options(args: list[bytes]) -> list[bytes]:
