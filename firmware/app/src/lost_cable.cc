@@ -9,8 +9,8 @@ LostCableDetector::LostCableDetector(const Parameters& p)
 
 core::CableMask LostCableDetector::Update(
     const core::CableVector<float>& tension,
-    const core::CableVector<float>& following, core::CableMask lost,
-    bool armed, float dt) {
+    const core::CableVector<float>& following, core::CableMask lost, bool armed,
+    float dt) {
   winding_ = 0;
   core::CableMask fresh = 0;
   for (int i = 0; i < tension.size() && i < kMaxCables; ++i) {

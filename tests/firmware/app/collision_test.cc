@@ -60,8 +60,10 @@ TEST(Collision, AboveTheThresholdForThePersistenceIsACollision) {
   // Below the threshold, or not armed: none.
   const core::CableVector<float> light =
       Exerting(A, core::Vec3<float>(-1500.0f, 0.0f, 0.0f));
-  for (int k = 0; k < 100; ++k) EXPECT_FALSE(c.Update(A, light, zero, true, kDt));
-  for (int k = 0; k < 100; ++k) EXPECT_FALSE(c.Update(A, push, zero, false, kDt));
+  for (int k = 0; k < 100; ++k)
+    EXPECT_FALSE(c.Update(A, light, zero, true, kDt));
+  for (int k = 0; k < 100; ++k)
+    EXPECT_FALSE(c.Update(A, push, zero, false, kDt));
   EXPECT_EQ(c.magnitude(), 0.0f);
 }
 
