@@ -399,6 +399,9 @@ def emcy_vectors() -> list[dict]:
         ("joint-limit", 0xFF04, "joint_limit", 0x81, 2, f32(2.5), 2.5),
         ("setpoint-rejected", 0xFF05, "setpoint_rejected", 0x81, 2, f32(2.625), 2.625),
         ("estop", 0xFF06, "estop", 0x81, 0, bytes(4), None),
+        ("cable-lost", 0xFF10, "cable_lost", 0x81, 1, f32(1.25), 1.25),
+        ("cable-lost-no-closure", 0xFF11, "cable_lost_no_closure", 0x81, 1, f32(1.5), 1.5),
+        ("collision", 0xFF12, "collision", 0x81, 0, f32(3000.0), 3000.0),
     ]
     out = []
     for case, code, name, register, item, value_bytes, value in cases:
