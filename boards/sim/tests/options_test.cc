@@ -61,6 +61,23 @@ TEST(OptionsTest, ReadsEveryOption) {
   EXPECT_EQ(o.channel, "vcan0");
 }
 
+TEST(OptionsTest, TheSafetyTestsOptions) {
+  Options o;
+  std::string error;
+  EXPECT_EQ(o.cut_cable, 0);    // no cut
+  EXPECT_LT(o.bump_at_s, 0.0);  // no bump
+  ASSERT_TRUE(
+      Parse({"--node-id", "3", "--cut-cable", "2", "--cut-at", "1.5",
+             "--bump-at=2", "--bump-nm", "1,0,-0.5", "--bump-ms", "100"},
+            &o, &error))
+      << error;
+  EXPECT_EQ(o.cut_cable, 2);
+  EXPECT_EQ(o.cut_at_s, 1.5);
+  EXPECT_EQ(o.bump_at_s, 2.0);
+  EXPECT_EQ(o.bump_nm, (std::vector<double>{1.0, 0.0, -0.5}));
+  EXPECT_EQ(o.bump_ms, 100.0);
+}
+
 TEST(OptionsTest, StartPoseAndHomingClamps) {
   Options o;
   std::string error;
@@ -123,6 +140,13 @@ TEST(OptionsTest, BadCommandLinesSayWhy) {
       {"--node-id", "1", "--start-pose", "0,,0.1"},   // empty
       {"--node-id", "1", "--start-pose", "0,0,4"},    // beyond pi
       {"--node-id", "1", "--homing-clamps=1"},        // takes no value
+      {"--node-id", "1", "--cut-cable", "0"},
+      {"--node-id", "1", "--cut-cable", "9"},
+      {"--node-id", "1", "--cut-at", "-1"},
+      {"--node-id", "1", "--bump-at", "1"},  // no moment
+      {"--node-id", "1", "--bump-at", "1", "--bump-nm", "1,2"},
+      {"--node-id", "1", "--bump-at", "1", "--bump-nm", "1,x,2"},
+      {"--node-id", "1", "--bump-ms", "0"},
   };
   for (const auto& args : bad) {
     Options o;
