@@ -130,6 +130,16 @@ ParamError CheckFeedForward(const FeedForwardParams& f) {
   return ok ? ParamError::kOk : ParamError::kFeedForward;
 }
 
+ParamError CheckSafety(const SafetyParams& s) {
+  const bool ok =
+      Positive(s.lost_travel_mm) && Finite(s.lost_travel_mm) &&
+      NonNegative(s.lost_persist_s) && Positive(s.collision_threshold_nmm) &&
+      Finite(s.collision_threshold_nmm) &&
+      s.collision_reaction <= CollisionReaction::kQuickStop &&
+      NonNegative(s.collision_persist_s) && Finite(s.collision_persist_s);
+  return ok ? ParamError::kOk : ParamError::kSafety;
+}
+
 }  // namespace
 
 const char* ToString(ParamError e) {
@@ -165,6 +175,9 @@ const char* ToString(ParamError e) {
              "finite";
     case ParamError::kFeedForward:
       return "feed-forward (0x2086): a drive inertia below 0 or not finite";
+    case ParamError::kSafety:
+      return "lost cable, collision (0x20A0, 0x20A1): a travel or threshold "
+             "not above 0, a reaction above 2, or a persistence below 0";
   }
   return "unknown";
 }
@@ -190,6 +203,7 @@ ParamError Validate(const Parameters& p) {
   }
   if (e == ParamError::kOk) e = CheckOutput(p.output);
   if (e == ParamError::kOk) e = CheckFeedForward(p.feedforward);
+  if (e == ParamError::kOk) e = CheckSafety(p.safety);
   return e;
 }
 

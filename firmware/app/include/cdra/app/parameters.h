@@ -160,6 +160,22 @@ struct FeedForwardParams {
   float drive_inertia_kg_m2;
 };
 
+// 0x20A0, 0x20A1: the lost-cable and collision checks (lost_cable.h,
+// collision.h, docs/safety.md).
+enum class CollisionReaction : uint8_t {
+  kNone = 0,       // estimated and reported (0x2209), no reaction
+  kYield = 1,      // quick stop, the hold following the measured pose
+  kQuickStop = 2,  // quick stop, the hold where the reference was
+};
+
+struct SafetyParams {
+  float lost_travel_mm;           // wound in past the reference: lost
+  float lost_persist_s;           // low tension this long, and wound in
+  float collision_threshold_nmm;  // |estimated external moment|, N mm
+  CollisionReaction collision_reaction;
+  float collision_persist_s;  // above the threshold this long
+};
+
 struct Parameters {
   ModuleParams module;
   GeometryParams geometry;
@@ -174,6 +190,7 @@ struct Parameters {
   TakeUpParams take_up;
   OutputParams output;
   FeedForwardParams feedforward;
+  SafetyParams safety;
 
   int dof() const { return module.joint == JointType::kRevolute ? 1 : 3; }
   int cables() const { return module.cables; }
@@ -206,6 +223,8 @@ enum class ParamError : uint8_t {
                  // <= 0, or not 0 <= hold time < timeout
   kOutput,       // a negative or non-finite slew limit
   kFeedForward,  // a negative or non-finite drive inertia
+  kSafety,       // a non-positive travel or threshold, an unknown reaction, a
+                 // negative persistence
 };
 
 const char* ToString(ParamError e);
