@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from cdra.arm import MODULE_NAMES, Arm
+from cdra.statics import arm_statics
 
 FloatArray = npt.NDArray[np.float64]
 Joints = dict[str, FloatArray]  # per module: (phi, theta, sigma) or (alpha,), rad
@@ -171,8 +172,11 @@ class Infeasible:
         return f"sample {self.index} of {self.count - 1} (joints {where}): {self.reason}"
 
 
-def posture_issue(arm: Arm, joints: Mapping[str, npt.ArrayLike]) -> str | None:
-    """Why the arm cannot be at this posture (None if it can): a joint limit or no tension closure."""
+def posture_issue(arm: Arm, joints: Mapping[str, npt.ArrayLike], payload_kg: float | None = None) -> str | None:
+    """Why the arm cannot be at this posture (None if it can): a joint limit, no tension closure,
+    or, with `payload_kg`, no tensions within the controller's bounds that hold the links' weight
+    and that payload at the tool point (`cdra.statics.arm_statics`, docs/control.md "Gravity and
+    payload")."""
     for name in MODULE_NAMES:
         m = arm.module(name)
         q = m.angles(joints[name])
@@ -182,13 +186,21 @@ def posture_issue(arm: Arm, joints: Mapping[str, npt.ArrayLike]) -> str | None:
                 return f"{name}: {joint} = {q[k]:.4f} rad is outside [{lower[k]:.4f}, {upper[k]:.4f}] rad"
         if not m.closure(q).tension_closure:
             return f"{name}: not tension-closed (§4.3.3): the cables cannot hold this posture"
+    if payload_kg is None:
+        return None
+    held = arm_statics(arm, np.concatenate([np.asarray(joints[n], dtype=np.float64) for n in MODULE_NAMES]), payload_kg)
+    for name, module in held.modules.items():
+        if not module.feasible:
+            return f"{name}: no tensions within the bounds hold the arm with {payload_kg:g} kg at the tool point"
     return None
 
 
-def first_infeasible(arm: Arm, samples: Sequence[Mapping[str, npt.ArrayLike]]) -> Infeasible | None:
+def first_infeasible(
+    arm: Arm, samples: Sequence[Mapping[str, npt.ArrayLike]], payload_kg: float | None = None
+) -> Infeasible | None:
     """The first sample where `posture_issue` finds a reason, or None if the whole path is feasible."""
     for k, joints in enumerate(samples):
-        reason = posture_issue(arm, joints)
+        reason = posture_issue(arm, joints, payload_kg)
         if reason is not None:
             posture = {n: np.asarray(joints[n], dtype=np.float64) for n in MODULE_NAMES}
             return Infeasible(k, len(samples), posture, reason)

@@ -19,6 +19,7 @@ from collections.abc import Iterator
 from typing import Any
 
 import pytest
+from coupled_arm import arm_sim  # noqa: F401 (a fixture of every test here)
 from hil_support import (
     IN_VM,
     STATS,

@@ -51,6 +51,8 @@ class MotionHost(Protocol):
 
     def check(self) -> None: ...
 
+    def set_payload(self, kg: float, nodes: list[ModuleNode] | None = None) -> None: ...
+
 
 PROGRESS_PERIOD_S = 0.05  # on_progress calls, about 20 per second
 ARRIVAL_MARKS = (0.05, 0.95)  # the fractions of its way at which a module counts as started, ended
@@ -187,6 +189,7 @@ def move_arm(
     feedforward: bool = False,
     sync_period: float | None = None,
     on_progress: Callable[[float, float], None] | None = None,
+    payload_kg: float | None = None,
 ) -> ArmMoveResult:
     """Moves all three modules together to a tool pose (or a posture) and returns where they ended.
 
@@ -201,16 +204,38 @@ def move_arm(
     and its goal orientation) of the goal. `on_progress(fraction, error_mm)`:
     the fraction of the path's time and the tool position's distance from the target, by the
     modules' reports. The modules stay enabled, holding the goal (as after `move_node`).
+    The path must also be statically feasible: at every sample the controllers' tensions must
+    hold the links' weight and the payload at the tool point (`cdra.statics.arm_statics`). The
+    payload is `payload_kg`, which is first written to every module (0x2110, `ArmBus.set_payload`)
+    once the path is accepted; without it, the payload the shoulder's 0x2110 holds now.
     RuntimeFault if a module faults or does not arrive `timeout` s after the path's end.
     """
     arm = arm or Arm.load()
     goal = goal_posture(arm, target, theta_os2)
     nodes = {name: bus.node(name, check=True) for name in MODULE_NAMES}
-    start = {n: np.asarray(_start_posture(nodes[n], arm.module(n).dof), dtype=np.float64) for n in MODULE_NAMES}
+    # Within the limits: a module at home on its limit (the elbow's alpha = 0) may read a hair
+    # beyond it, and the path starts from its nearest posture within them.
+    start = {
+        n: np.clip(
+            np.asarray(_start_posture(nodes[n], arm.module(n).dof), dtype=np.float64),
+            arm.module(n).geometry.lower[: arm.module(n).dof],
+            arm.module(n).geometry.upper[: arm.module(n).dof],
+        )
+        for n in MODULE_NAMES
+    }
     path = plan_arm_path(arm, start, goal, joint_rate=joint_rate, cable_speed=cable_speed)
-    bad = first_infeasible(arm, path.samples())
+    if payload_kg is not None and not (math.isfinite(payload_kg) and payload_kg >= 0.0):
+        raise ParameterError(f"payload: expected a finite mass >= 0 kg, got {payload_kg!r}")
+    shoulder = nodes["shoulder"]
+    carried = float(shoulder.get(shoulder.od["Payload mass"])) if payload_kg is None else float(payload_kg)
+    bad = first_infeasible(arm, path.samples(), carried)
     if bad is not None:  # before any command to a node
         raise ParameterError(f"path refused, nothing moved: {bad}")
+    if payload_kg is not None:
+        bus.set_payload(payload_kg, list(nodes.values()))
+    # Enabled already (a previous move's hold): taut, and under a load its length error may
+    # stay outside the target-reached window, so only the others are waited for.
+    holding = {n for n, node in nodes.items() if node.drive_state() == DriveState.OPERATION_ENABLED}
     for node in nodes.values():
         node.fault_reset()
         node.nmt("start")
@@ -228,7 +253,7 @@ def move_arm(
     try:
         for node in nodes.values():
             node.wait_telemetry(max(1.0, 50 * period))
-        _wait_taut(nodes, timeout)
+        _wait_taut({n: node for n, node in nodes.items() if n not in holding}, timeout)
         return _follow(bus, arm, nodes, path, streamer, goal, tolerance, timeout, period, on_progress)
     finally:
         bus.sync.stop()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any, TextIO
 
 from cdra.arm import MODULE_NAMES, Arm
@@ -58,11 +59,29 @@ def register(sub: Any) -> None:
         "and feed the cable rates and accelerations forward (docs/motion.md: not yet the default)",
     )
     p.add_argument(
+        "--payload",
+        type=mass,
+        metavar="KG",
+        help="the payload at the tool point (kg): the path must hold it (the host's statics at every sample), "
+        "then every module takes it (0x2110); default: the payload the modules already have",
+    )
+    p.add_argument(
         "--sync-period",
         type=positive,
         metavar="S",
         help="SYNC period (default: the EDS Communication cycle period, 0.004 s)",
     )
+
+
+def mass(text: str) -> float:
+    """A payload mass for argparse: a finite number of kg, at least 0."""
+    try:
+        kg = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a mass in kg, got {text!r}") from None
+    if not (math.isfinite(kg) and kg >= 0.0):
+        raise argparse.ArgumentTypeError(f"expected a mass of at least 0 kg, got {text!r}")
+    return kg
 
 
 def _target(args: argparse.Namespace, arm: Arm) -> Any:
@@ -101,6 +120,7 @@ def _move_arm(args: argparse.Namespace, stdout: TextIO) -> int:
             feedforward=args.feedforward,
             sync_period=args.sync_period,
             on_progress=shown,
+            payload_kg=args.payload,
         )
     if args.json:
         write_json(stdout, result.to_json())
