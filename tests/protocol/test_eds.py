@@ -132,7 +132,7 @@ def test_node_id_relative_cob_ids(node_id: int, ods: dict) -> None:
 def test_device_info(ods: dict) -> None:
     info = ods[1].device_information
     assert 1_000_000 in info.allowed_baudrates
-    assert info.nr_of_RXPDO == 3  # RPDO1, and RPDO2-3 for the peers' TPDO1s
+    assert info.nr_of_RXPDO == 4  # RPDO1, RPDO2-3 for the peers' TPDO1s, RPDO4 the joint rates
     assert info.nr_of_TXPDO == 4
     assert info.product_number == ods[1][0x1018][2].default
     assert info.granularity == 0, "static mapping"
