@@ -55,6 +55,8 @@ def test_known_moment_follows_the_payload_and_the_angles_on_the_bus(clean: Host,
     arm = cdra.Arm.load()
     sims.power_cycle(2, h.arm)
     h.dirty.add(2)
+    for n in (1, 2, 3):  # off by default (cdra.eds): switched on here, off again below
+        h.node(n).set((0x2111, 0), 1)
     # The elbow bent: every module then carries a moment (the wrist's base is turned too).
     cdra.bus.move_node(h.arm, h.node(2), [0.5], tolerance=0.01, timeout=t.wall(5.0), sync_period=t.wall(0.004))
     for n in (1, 3):
@@ -91,4 +93,6 @@ def test_known_moment_follows_the_payload_and_the_angles_on_the_bus(clean: Host,
             assert h.node(n).get((STATUS, 0)) == APPLIED, n
     finally:
         h.arm.set_payload(0.0)
+        for n in (1, 2, 3):
+            h.node(n).set((0x2111, 0), 0)
         h.arm.sync.stop()

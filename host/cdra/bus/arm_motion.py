@@ -204,10 +204,11 @@ def move_arm(
     and its goal orientation) of the goal. `on_progress(fraction, error_mm)`:
     the fraction of the path's time and the tool position's distance from the target, by the
     modules' reports. The modules stay enabled, holding the goal (as after `move_node`).
-    The path must also be statically feasible: at every sample the controllers' tensions must
-    hold the links' weight and the payload at the tool point (`cdra.statics.arm_statics`). The
-    payload is `payload_kg`, which is first written to every module (0x2110, `ArmBus.set_payload`)
-    once the path is accepted; without it, the payload the shoulder's 0x2110 holds now.
+    With the modules' gravity compensation on (0x2111), the path must also be statically
+    feasible: at every sample the controllers' tensions must hold the links' weight and the
+    payload at the tool point (`cdra.statics.arm_statics`). The payload is `payload_kg`, written
+    to every module (0x2110, `ArmBus.set_payload`) once the path is accepted; without it, the
+    payload the shoulder's 0x2110 holds now. A `payload_kg` with the compensation off is refused.
     RuntimeFault if a module faults or does not arrive `timeout` s after the path's end.
     """
     arm = arm or Arm.load()
@@ -227,7 +228,15 @@ def move_arm(
     if payload_kg is not None and not (math.isfinite(payload_kg) and payload_kg >= 0.0):
         raise ParameterError(f"payload: expected a finite mass >= 0 kg, got {payload_kg!r}")
     shoulder = nodes["shoulder"]
-    carried = float(shoulder.get(shoulder.od["Payload mass"])) if payload_kg is None else float(payload_kg)
+    compensating = bool(shoulder.get(shoulder.od["Gravity compensation"]))
+    if payload_kg is not None and not compensating:
+        raise ParameterError(
+            "payload: the modules' gravity compensation is off (0x2111 = 0), they would not carry it: "
+            "write 1 to 0x2111 on every module first (docs/control.md, 'Gravity and payload')"
+        )
+    carried = None  # without compensation the modules assume no gravity, and so does the check
+    if compensating:
+        carried = float(shoulder.get(shoulder.od["Payload mass"])) if payload_kg is None else float(payload_kg)
     bad = first_infeasible(arm, path.samples(), carried)
     if bad is not None:  # before any command to a node
         raise ParameterError(f"path refused, nothing moved: {bad}")

@@ -50,6 +50,9 @@ class KnownMomentTest : public ::testing::TestWithParam<int> {
     h_ = std::make_unique<AppHarness>(static_cast<uint8_t>(GetParam()));
     h_->Boot();
     h_->Run(20);
+    // Off by default (cdra.eds): a module cannot know that it is in an arm.
+    EXPECT_EQ(h_->Read(0x2111, 0), 0u);
+    EXPECT_EQ(h_->Set<uint8_t>(0x2111, 0, 1), 0u);
   }
   int Module() const { return GetParam() - 1; }
   // The other modules' TPDO1s with the angles of `b`.

@@ -120,9 +120,8 @@ def test_the_arm_carries_payloads_between_seeded_poses(arm_sim: ArmSim) -> None:
     ) as bus:
         for n in NODES:
             assert bus.heartbeats.wait_for_state(n, {0x7F}, 15.0), f"node {n}: no heartbeat"
-        watch = TrueTensions(arm_sim)
-        watch.start()
         reported = [np.inf, -np.inf]
+        watch = TrueTensions(arm_sim)
 
         def sample(_fraction: float, _error_mm: float) -> None:
             r = reported_tensions(bus)
@@ -131,6 +130,10 @@ def test_the_arm_carries_payloads_between_seeded_poses(arm_sim: ArmSim) -> None:
         try:
             base = posture_of(BASE)
             home = {name: [0.0] * kin.module(name).dof for name in NODES.values()}
+            for n in NODES:  # the coupled arm is under gravity (docs/control.md)
+                bus.node(n).set((0x2111, 0), 1)
+            bus.move_to(home, arm=kin, timeout=t.wall(10.0), tolerance=0.02, sync_period=t.wall(0.004))
+            watch.start()  # from taut cables on: before the first enable they hang at 0 N
             for k, (kg, tip_mm) in enumerate(PAYLOADS.items()):
                 # At home the arm stands upright: no weight has a lever, so the payload goes on there.
                 bus.move_to(
@@ -165,7 +168,8 @@ def test_the_arm_carries_payloads_between_seeded_poses(arm_sim: ArmSim) -> None:
                     )
         finally:
             watch.done.set()
-            watch.join(5.0)
+            if watch.ident is not None:
+                watch.join(5.0)
     STATS.add(
         f"coupled arm acceptance: {len(results)} moves ({', '.join(results)}); true tensions over "
         f"{watch.samples} state-file passes in [{watch.low:.1f}, {watch.high:.1f}] N; reported in "
@@ -190,6 +194,8 @@ def test_a_path_infeasible_for_the_payload_is_refused_before_anything_moves(arm_
     ) as bus:
         for n in NODES:
             assert bus.heartbeats.wait_for_state(n, {0x7F}, 15.0), f"node {n}: no heartbeat"
+        for n in NODES:
+            bus.node(n).set((0x2111, 0), 1)
         before = arm_sim.state()
         with pytest.raises(ParameterError, match=r"path refused, nothing moved: .*5 kg"):
             bus.move_to(posture_of(goal), arm=kin, timeout=t.wall(10.0), payload_kg=5.0)
