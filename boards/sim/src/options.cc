@@ -288,20 +288,20 @@ bool ParseOptions(int argc, const char* const* argv,
       continue;
     }
     static const char* const kWithValue[] = {
-        "--node-id",       "--module",
-        "--interface",     "--channel",
-        "--port",          "--truth",
-        "--clock",         "--clock-scale",
-        "--storage",       "--tension-noise",
-        "--seed",          "--duration",
-        "--state-file",    "--start-pose",
-        "--stall-at",      "--stall-ms",
-        "--payload",       "--control",
-        "--torque-limit",  "--torque-constant",
-        "--current-limit", "--tension-gain",
+        "--node-id",        "--module",
+        "--interface",      "--channel",
+        "--port",           "--truth",
+        "--clock",          "--clock-scale",
+        "--storage",        "--tension-noise",
+        "--seed",           "--duration",
+        "--state-file",     "--start-pose",
+        "--stall-at",       "--stall-ms",
+        "--payload",        "--control",
+        "--torque-limit",   "--torque-constant",
+        "--current-limit",  "--tension-gain",
         "--tension-offset", "--cut-cable",
-        "--cut-at",        "--bump-at",
-        "--bump-nm",       "--bump-ms"};
+        "--cut-at",         "--bump-at",
+        "--bump-nm",        "--bump-ms"};
     bool known = false;
     for (const char* name : kWithValue) known = known || arg == name;
     if (!known) {

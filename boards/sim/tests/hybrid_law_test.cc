@@ -44,8 +44,8 @@ struct FastMove {
 // (module index, stiff): the EDS default gains, or the stiffer ones the
 // slow far moves of docs/control.md use (position Kp 20 N/mm, Kd 0.3 N s/mm,
 // tension Kp 0.3), with which the platform tipped over.
-class HybridFastMove
-    : public ::testing::TestWithParam<std::tuple<int, bool>> {};
+class HybridFastMove : public ::testing::TestWithParam<std::tuple<int, bool>> {
+};
 
 TEST_P(HybridFastMove, ReachesAFarTargetWithoutTippingOver) {
   // The far targets of the loop tests (module_controller_test.cc).

@@ -180,9 +180,9 @@ CableLoopOutput CableLoop::Hybrid(const core::CableVector<float>& length,
       core::ForceCableShares(A, position, unexerted);
   for (int i = 0; i < m; ++i) {
     if (position & (1u << i)) continue;
-    out.tension(i) = TensionCable(i, optimum(i) + share(i), tension(i),
-                                  -rate(i), -rigid_rate(i), inertial_[i], dt,
-                                  &out);
+    out.tension(i) =
+        TensionCable(i, optimum(i) + share(i), tension(i), -rate(i),
+                     -rigid_rate(i), inertial_[i], dt, &out);
     // A force cable that becomes a position cable slews from here.
     last_position_[i] = out.tension(i);
   }
