@@ -194,4 +194,4 @@ def test_payload_command_refuses_bad_input_and_a_missing_arm(tmp_path: Path) -> 
     r = cdra_cli("sim", "payload", "2", "--runtime-dir", str(tmp_path))
     assert r.returncode == 2 and r.stderr.strip().startswith("cdra: error: no coupled arm runs in "), r.stderr
     r = cdra_cli("sim", "payload", "-1", "--runtime-dir", str(tmp_path))
-    assert r.returncode == 2 and "expected a mass >= 0 kg" in r.stderr, r.stderr
+    assert r.returncode == 2 and "expected a mass of 0 kg or more" in r.stderr, r.stderr

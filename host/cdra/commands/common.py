@@ -72,6 +72,17 @@ def positive(text: str) -> float:
     return x
 
 
+def mass(text: str) -> float:
+    """A payload mass for argparse: a finite number of kg, 0 or more."""
+    try:
+        kg = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a mass in kg, got {text!r}") from None
+    if not math.isfinite(kg) or kg < 0:
+        raise argparse.ArgumentTypeError(f"expected a mass of 0 kg or more, got {text!r}")
+    return kg
+
+
 def bitrate(text: str) -> int:
     try:
         rate = int(text, 0)

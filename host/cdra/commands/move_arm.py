@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import math
 from typing import Any, TextIO
 
 from cdra.arm import MODULE_NAMES, Arm
 from cdra.arm_path import DEFAULT_CABLE_SPEED, DEFAULT_JOINT_RATE, arm_joints
 from cdra.bus.arm_motion import move_arm
 from cdra.bus.errors import ParameterError
-from cdra.commands.common import add_command, fmt, open_bus, positive, progress, show, write_json
+from cdra.commands.common import add_command, fmt, mass, open_bus, positive, progress, show, write_json
 from cdra.commands.move import parse_angles
 from cdra.pose import parse_pose_text
 
@@ -71,17 +70,6 @@ def register(sub: Any) -> None:
         metavar="S",
         help="SYNC period (default: the EDS Communication cycle period, 0.004 s)",
     )
-
-
-def mass(text: str) -> float:
-    """A payload mass for argparse: a finite number of kg, at least 0."""
-    try:
-        kg = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a mass in kg, got {text!r}") from None
-    if not (math.isfinite(kg) and kg >= 0.0):
-        raise argparse.ArgumentTypeError(f"expected a mass of at least 0 kg, got {text!r}")
-    return kg
 
 
 def _target(args: argparse.Namespace, arm: Arm) -> Any:

@@ -4,12 +4,11 @@ known moment each then gives its law (0x2110, 0x2206, 0x2207; docs/control.md "G
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from typing import Any, TextIO
 
 from cdra.bus import ModuleNode
-from cdra.commands.common import add_command, label, node_option, open_bus, show, targets, write_json
+from cdra.commands.common import add_command, label, mass, node_option, open_bus, show, targets, write_json
 
 KNOWN_MOMENT = 0x2206
 STATUS = 0x2207
@@ -23,18 +22,8 @@ def register(sub: Any) -> None:
         "set the payload at the tool point (kg) on every module, or read it; show each module's known moment",
         _payload,
     )
-    p.add_argument("kg", nargs="?", type=_mass, help="the payload in kg (0 or more); without it, read only")
+    p.add_argument("kg", nargs="?", type=mass, help="the payload in kg (0 or more); without it, read only")
     node_option(p, "the module")
-
-
-def _mass(text: str) -> float:
-    try:
-        kg = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a mass in kg, got {text!r}") from None
-    if not math.isfinite(kg) or kg < 0:
-        raise argparse.ArgumentTypeError(f"expected a mass of 0 kg or more, got {text!r}")
-    return kg
 
 
 def _payload(args: argparse.Namespace, stdout: TextIO) -> int:

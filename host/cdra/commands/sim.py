@@ -3,22 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 from typing import Any, TextIO
 
 from cdra import sim
-from cdra.commands.common import add_command, json_option, positive, show, write_json
-
-
-def _mass(text: str) -> float:
-    try:
-        kg = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a mass in kg, got {text!r}") from None
-    if not (math.isfinite(kg) and kg >= 0):
-        raise argparse.ArgumentTypeError(f"expected a mass >= 0 kg, got {text!r}")
-    return kg
+from cdra.commands.common import add_command, json_option, mass, positive, show, write_json
 
 
 def register(sub: Any) -> None:
@@ -48,14 +37,14 @@ def register(sub: Any) -> None:
         help="the coupled arm: the three in one process, their plants loaded by gravity and the payload",
     )
     s_up.add_argument(
-        "--payload", type=_mass, default=0.0, metavar="KG", help="with --coupled: the payload at start (0)"
+        "--payload", type=mass, default=0.0, metavar="KG", help="with --coupled: the payload at start (0)"
     )
     ssub.add_parser("down", help="stop them")
     ssub.add_parser("status", help="are they running, on which bus")
     s_pay = ssub.add_parser(
         "payload", help="set the coupled arm's payload at the tool tip while it runs (cdra sim up --coupled)"
     )
-    s_pay.add_argument("kg", type=_mass, metavar="KG", help="the mass at the tool tip, kg (>= 0)")
+    s_pay.add_argument("kg", type=mass, metavar="KG", help="the mass at the tool tip, kg (>= 0)")
     for q in ssub.choices.values():
         q.add_argument("--runtime-dir", metavar="DIR", help="pid files, logs, storage (default $CDRA_SIM_DIR, ...)")
         json_option(q)
