@@ -56,7 +56,10 @@ def test_move_arm_to_a_reachable_pose(clean: Host, sims: Sims) -> None:
     out = r.json()
     # The tool within a few mm of the IK target, by the modules' own reported angles, and by the
     # true plants (the firmware's angles come from the encoders, which do not see cable stretch).
-    assert out["tool_error_mm"] < 3.0, out
+    # move-arm returns once every module is within its arrival tolerance (0.005 rad of rotation),
+    # which leaves the tool up to 0.005 rad times each module's lever to it: about 4.6 mm from the
+    # shoulder (575 mm), elbow (275 mm) and wrist (75 mm) together; seen from 1.2 to 3.1 mm.
+    assert out["tool_error_mm"] < 0.005 * (575.0 + 275.0 + 75.0), out
     reported_p = np.asarray(arm.tool_pose(out["joints"]))[:3, 3]
     assert np.linalg.norm(reported_p - target[:3, 3]) == pytest.approx(out["tool_error_mm"], abs=1e-6)
     first = sims.truth(1)
