@@ -2,10 +2,10 @@
 // link beyond a module, and of the payload at the tool tip, exerts about that
 // module's joint centre, at the arm's actual pose.
 //
-// The frames come from the core's chain (3.35) (core::ArmGeometry's mounts
-// and core::RigidTransform, as core::ToolPose composes them): module k's base
-// frame B_k is the previous platform frame times mount[k], its platform frame
-// P_k = B_k Rot(R_k), the tool frame P_wrist tool. With c_j the centre of
+// The statics are the core's (gravity.h, the chain 3.35 of the arm's mounts):
+// module k's base frame B_k is the previous platform frame times mount[k],
+// its platform frame P_k = B_k Rot(R_k), the tool frame P_wrist tool. With
+// c_j the centre of
 // mass of link j in {O} and m_j its mass, module k feels
 //   M_k = B_k.R^T sum_{j >= k} (c_j - o_k) x m_j g   (+ the payload's term)
 // with o_k its joint centre: the statics of the chain beyond the joint, the
@@ -26,16 +26,6 @@ namespace cdra::sim {
 
 using ModuleRotations = std::array<Eigen::Matrix3d, core::kModuleCount>;
 using ModuleMoments = std::array<Eigen::Vector3d, core::kModuleCount>;
-
-// Base and platform frames of each module in {O} (mm), at rotations r.
-struct ArmFrames {
-  std::array<core::RigidTransform<double>, core::kModuleCount> base;
-  std::array<core::RigidTransform<double>, core::kModuleCount> platform;
-  core::RigidTransform<double> tool;
-};
-
-ArmFrames ComputeArmFrames(const core::ArmGeometry<double>& arm_mm,
-                           const ModuleRotations& r);
 
 // The gravity moment on each module's platform (N m, in that module's base
 // axes, about its joint centre).

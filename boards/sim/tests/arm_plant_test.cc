@@ -41,6 +41,29 @@ core::ArmGeometry<double> AxialMasses() {
   return m;
 }
 
+// Base and platform frames of each module in {O} (mm), at rotations r: the
+// chain (3.35) written out here, apart from the core's statics, as the
+// reference the gravity moments are checked against.
+struct ArmFrames {
+  std::array<core::RigidTransform<double>, core::kModuleCount> base;
+  std::array<core::RigidTransform<double>, core::kModuleCount> platform;
+  core::RigidTransform<double> tool;
+};
+
+ArmFrames ComputeArmFrames(const core::ArmGeometry<double>& arm_mm,
+                           const ModuleRotations& r) {
+  using X = core::RigidTransform<double>;
+  ArmFrames f;
+  X previous;  // {O}
+  for (int k = 0; k < core::kModuleCount; ++k) {
+    f.base[k] = previous * arm_mm.mount[k];
+    f.platform[k] = f.base[k] * X::Rotation(r[k]);
+    previous = f.platform[k];
+  }
+  f.tool = previous * arm_mm.tool;
+  return f;
+}
+
 TEST(ArmGravityTest, TheFramesComposeToTheCoresToolPose) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -50,15 +50,12 @@ struct MassPoints {
   Mat3<T> base[kModuleCount];
 };
 
-// The chain (3.35) at the joint coordinates q.
+// The chain (3.35) at the modules' platform orientations R_k (base frame ->
+// platform frame).
 template <typename T>
 inline MassPoints<T> LocateMasses(const ArmGeometry<T>& arm,
-                                  const ArmJoints<T>& q) {
+                                  const Mat3<T> (&rotation)[kModuleCount]) {
   using X = RigidTransform<T>;
-  Mat3<T> rotation[kModuleCount];
-  for (int k = 0; k < kModuleCount; ++k) {
-    rotation[k] = ModuleRotation(arm.module[k], ModuleJointVector(q, k));
-  }
   RigidTransform<T> frame[kModuleCount];
   internal::ModuleBaseFrames(arm, rotation, frame);
   MassPoints<T> out;
@@ -70,6 +67,17 @@ inline MassPoints<T> LocateMasses(const ArmGeometry<T>& arm,
     if (k == kWrist) out.tool = platform * arm.tool.p;
   }
   return out;
+}
+
+// The same at the joint coordinates q.
+template <typename T>
+inline MassPoints<T> LocateMasses(const ArmGeometry<T>& arm,
+                                  const ArmJoints<T>& q) {
+  Mat3<T> rotation[kModuleCount];
+  for (int k = 0; k < kModuleCount; ++k) {
+    rotation[k] = ModuleRotation(arm.module[k], ModuleJointVector(q, k));
+  }
+  return LocateMasses(arm, rotation);
 }
 
 // The potential energy of the arm and the payload, N mm, zero at the origin
@@ -93,24 +101,36 @@ struct GravityMoments {
   WrenchVector<T> d[kModuleCount];
 };
 
+// The moment every module's cables must exert about its joint centre to hold
+// the distal links and the payload, all three components (N mm, its base
+// frame): D_known before the joint takes what its cables cannot exert (the
+// elbow's bearing). Minus it is the moment of gravity on the platform.
 template <typename T>
-inline GravityMoments<T> KnownMoments(const ArmGeometry<T>& arm,
-                                      const ArmJoints<T>& q,
-                                      const T& payload_kg) {
-  const MassPoints<T> x = LocateMasses(arm, q);
+inline void HoldingMoments(const ArmGeometry<T>& arm, const MassPoints<T>& x,
+                           const T& payload_kg, Vec3<T> (&d)[kModuleCount]) {
   // Accumulated from the tool inwards: the force and first moment (about
   // {O}) of everything distal to joint k, so that the moment about c_k is
   // first_moment - c_k x force.
   Vec3<T> force = payload_kg * arm.gravity;
   Vec3<T> first_moment = x.tool.cross(force);
-  GravityMoments<T> out;
   for (int k = kModuleCount - 1; k >= 0; --k) {
     const Vec3<T> f = arm.link[k].kg * arm.gravity;
     force += f;
     first_moment += x.link[k].cross(f);
     const Vec3<T> about_joint = first_moment - x.joint[k].cross(force);
-    const Vec3<T> d = -(x.base[k].transpose() * about_joint);
-    out.d[k] = internal::DofPart(arm.module[k], d);
+    d[k] = -(x.base[k].transpose() * about_joint);
+  }
+}
+
+template <typename T>
+inline GravityMoments<T> KnownMoments(const ArmGeometry<T>& arm,
+                                      const ArmJoints<T>& q,
+                                      const T& payload_kg) {
+  Vec3<T> d[kModuleCount];
+  HoldingMoments(arm, LocateMasses(arm, q), payload_kg, d);
+  GravityMoments<T> out;
+  for (int k = 0; k < kModuleCount; ++k) {
+    out.d[k] = internal::DofPart(arm.module[k], d[k]);
   }
   return out;
 }
