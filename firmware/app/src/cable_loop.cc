@@ -176,8 +176,11 @@ CableLoopOutput CableLoop::Hybrid(const core::CableVector<float>& length,
   // What the position cables' PID asked for beyond their bounds, the force
   // cables exert: a position cable can only pay out down to T_min, and on a
   // fast move the platform would run on under the force cables' tensions.
+  // Nothing clipped (the usual step): no share, and no decomposition of
+  // A_force on the 1 kHz path.
   const core::CableVector<float> share =
-      core::ForceCableShares(A, position, unexerted);
+      unexerted.isZero(0.0f) ? core::CableVector<float>::Zero(m)
+                             : core::ForceCableShares(A, position, unexerted);
   for (int i = 0; i < m; ++i) {
     if (position & (1u << i)) continue;
     out.tension(i) =
