@@ -17,12 +17,14 @@ from __future__ import annotations
 import math
 import os
 import signal
+import threading
 import time
 from collections.abc import Sequence
 
 import numpy as np
 from hil_support import STATS, Host, Sims
 
+import cdra.bus
 from cdra.bus.drive import DriveState
 
 SHOULDER, ELBOW, WRIST = 1, 2, 3
@@ -220,6 +222,36 @@ def test_the_estop_quick_stops_holding_the_cables(clean: Host, sims: Sims) -> No
         f"{t.name}: elbow e-stop: EMCY 0xFF06, quick stop, tensions {min(held['tensions_n']):.1f}-"
         f"{max(held['tensions_n']):.1f} N held, moved {moved * 1e3:.2f} mrad; enable after release resumes"
     )
+
+
+def test_a_move_cut_short_by_the_estop_says_so(clean: Host, sims: Sims) -> None:
+    """`move_node` (what `cdra move` runs) stops at a quick stop and names its EMCY, instead of
+    waiting out its timeout for a module that holds where it stopped."""
+    h, t = clean, clean.transport
+    h.dirty.add(ELBOW)
+    node = h.node(ELBOW)
+    failure: list[BaseException] = []
+
+    def move() -> None:
+        try:
+            cdra.bus.move_node(h.arm, node, [1.0], speed=0.2, timeout=t.wall(5.0))
+        except cdra.bus.RuntimeFault as e:
+            failure.append(e)
+
+    mover = threading.Thread(target=move)
+    mover.start()
+    try:
+        assert node.wait_telemetry(t.wall(5.0)) is not None
+        time.sleep(t.wall(1.0))
+        os.kill(sims.pid(ELBOW), signal.SIGUSR1)
+        mover.join(t.wall(5.0) + 5.0)
+    finally:
+        os.kill(sims.pid(ELBOW), signal.SIGUSR2)
+        mover.join()
+    assert failure, "the move did not stop at the e-stop"
+    text = str(failure[0])
+    assert "quick stop during the move" in text and "EMCY 0xFF06" in text, text
+    STATS.add(f"{t.name}: a move cut short by the e-stop: {text}")
 
 
 def test_a_setpoint_without_tension_closure_is_refused(clean: Host, sims: Sims) -> None:

@@ -76,6 +76,11 @@ def joint_limits(node: ModuleNode) -> tuple[list[float], list[float]]:
     return list(spec.lower[: spec.dof]), list(spec.upper[: spec.dof])
 
 
+def _emcy_since(arm: ArmBus, node: ModuleNode, t: float) -> str:
+    """'; EMCY ...' for the EMCYs the node sent since t (monotonic), newest last; '' if none."""
+    return "".join(f"; {e.describe()}" for e in arm.emcy.since(t, node.id)[-3:])
+
+
 def check_target(node: ModuleNode, target: Sequence[float]) -> None:
     """ParameterError unless target has one angle per joint, each within its limits."""
     lower, upper = joint_limits(node)
@@ -143,6 +148,8 @@ def move_node(
             tele = node.telemetry()
             if tele.state in (DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE):
                 raise RuntimeFault(f"{_label(node)}: {node.fault_text()} during the move")
+            if tele.state == DriveState.QUICK_STOP_ACTIVE:  # it holds where it stopped: say why
+                raise RuntimeFault(f"{_label(node)}: quick stop during the move{_emcy_since(arm, node, started)}")
             error = max(abs(j - x) for j, x in zip(tele.joints, target, strict=False)) if tele.joints else math.inf
             if on_progress is not None:
                 on_progress(s, error)
@@ -151,7 +158,7 @@ def move_node(
             if time.monotonic() > deadline:
                 raise RuntimeFault(
                     f"{_label(node)}: not within {tolerance:g} rad of the target {timeout:g} s after the ramp "
-                    f"(error {error:.4f} rad)"
+                    f"(error {error:.4f} rad, {tele.state}){_emcy_since(arm, node, started)}"
                 )
             arm.check()
             time.sleep(period)
