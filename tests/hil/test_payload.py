@@ -1,16 +1,17 @@
 """Issue 8 acceptance, the whole arm under a payload, on the coupled plant (`cdra-sim --arm`: every
 platform loaded by the gravity of the links beyond it and a payload at the tool tip).
 
-For each payload (1 and 2 kg; the thesis claims about 5 kg, §5.2.5) the plant carries it
+For each payload (1, 2 and 5 kg; the thesis claims about 5 kg, §5.2.5) the plant carries it
 (`cdra.sim.set_payload`) and the firmware knows it (`ArmBus.move_to(..., payload_kg=)` sets 0x2110
 on every module, whose laws then feed the statics forward, docs/control.md "Gravity and payload").
-The arm then moves from BASE (below) to seeded poses and back, each drawn within the joint limits
-with a path the host's statics (`cdra.statics.arm_statics`) find feasible for that payload:
+The arm then moves from a base posture (BASES, below) to seeded poses and back, each drawn within the
+joint limits with a path the host's statics (`cdra.statics.arm_statics`) find feasible for that
+payload (at 5 kg, near the base: only about 2 % of random poses hold 5 kg on 250 N cables):
 
 - every true cable tension (the plant's state files, every 0.1 s of virtual time) and every
   tension the modules report on the bus (at every SYNC of the move) within [T_min, 250 N];
 - at rest, the TRUE tool tip (the state file's tool pose) within 2.5 mm of the target's (the chain
-  (3.35) of the drawn posture), the thesis prototype's repeatability, at 1 kg; 4 mm at 2 kg.
+  (3.35) of the drawn posture), the thesis prototype's repeatability.
 
 And a move whose path the statics find infeasible for the payload is refused before anything
 moves."""
@@ -31,17 +32,19 @@ from cdra import arm_path, statics
 from cdra import sim as cdra_sim
 from cdra.bus.errors import ParameterError
 
-# kg, and the true tool tip's bound at rest (mm). The 2.5 mm of the thesis prototype holds at
-# 1 kg; at 2 kg the tip is 2.4-2.9 mm off while the modules' own reports put it within 1 mm: the
-# cables stretch under the load (0.5 % at 250 N, §5.2.1a) and the controllers do not yet correct
-# their lengths for it. 5 kg is feasible at 2 % of random poses; its refusal is tested below.
-PAYLOADS = {1.0: 2.5, 2.0: 4.0}
+# The true tool tip's bound at rest (mm). Before the controllers corrected their cable lengths for
+# the stretch under load (0x2030 sub 6, docs/control.md), the tip was 2.4-2.9 mm off at 2 kg.
+TIP_MM = 2.5
+PAYLOADS = (1.0, 2.0, 5.0)  # kg
 MOVES = 2  # per payload
 T_MIN = 5.0  # N, 0x2060 sub 1
 T_MAX = 250.0  # N
-# Every move starts and ends here: a posture off the vertical (at theta = 0 phi is arbitrary, and
-# the path from home would start at whatever phi the modules report), feasible with every payload.
+# Every move starts and ends at its payload's base: a posture off the vertical (at theta = 0 phi is
+# arbitrary, and the path from home would start at whatever phi the modules report). The first holds
+# 1 and 2 kg; 5 kg needs the tool nearer above the shoulder.
 BASE = np.array([0.0, 0.2, 0.0, 0.3, 0.0, 0.2, 0.0])
+BASES = {1.0: BASE, 2.0: BASE, 5.0: np.array([0.0, 0.1, 0.0, 0.3, 0.0, 0.1, 0.0])}
+NEAR_5KG = 0.4  # rad: 5 kg goals are drawn within this of the base on every joint
 
 
 def joints7(posture: dict[str, list[float]]) -> np.ndarray:
@@ -60,18 +63,22 @@ def feasible_path(arm: cdra.Arm, start: np.ndarray, goal: np.ndarray, kg: float)
     return arm_path.first_infeasible(arm, path.samples(), 1.15 * kg) is None
 
 
-def seeded_goals(arm: cdra.Arm, kg: float, count: int, seed: int) -> list[np.ndarray]:
+def seeded_goals(
+    arm: cdra.Arm, kg: float, count: int, seed: int, base: np.ndarray = BASE, near: float | None = None
+) -> list[np.ndarray]:
     """Poses within the joint limits, off the vertical (theta >= 0.1 rad: phi defined), whose
-    straight joint path from BASE (the path move_to plans) the statics find feasible."""
+    straight joint path from `base` (the path move_to plans) the statics find feasible; drawn
+    anywhere, or within `near` rad of `base` on every joint."""
     rng = np.random.default_rng(seed)
     goals: list[np.ndarray] = []
     while len(goals) < count:
-        q = statics.random_joints(arm, rng)
+        q = statics.random_joints(arm, rng) if near is None else base + rng.uniform(-near, near, 7)
         q[1] = min(q[1], 0.9)
         q[5] = min(q[5], 0.9)
         if q[1] < 0.1 or q[5] < 0.1 or q[3] < 0.1:
             continue
-        if feasible_path(arm, BASE, q, kg):
+        within = all(arm.module(name).within_limits(a) for name, a in posture_of(q).items())
+        if within and feasible_path(arm, base, q, kg):
             goals.append(q)
     return goals
 
@@ -85,11 +92,14 @@ def tool_position(docs: dict[int, dict[str, Any]]) -> np.ndarray:
 
 
 class TrueTensions(threading.Thread):
-    """Every state file pass of the coupled arm while it runs: the range of the true tensions."""
+    """Every state file pass of the coupled arm while it runs: the range of the true tensions, in
+    all and per payload the plant carries (`kg`, set by the test)."""
 
     def __init__(self, sim: ArmSim) -> None:
         super().__init__(daemon=True)
         self.sim, self.low, self.high, self.samples = sim, np.inf, -np.inf, 0
+        self.kg = 0.0
+        self.by_kg: dict[float, tuple[float, float]] = {}
         self.done = threading.Event()
 
     def run(self) -> None:
@@ -100,6 +110,8 @@ class TrueTensions(threading.Thread):
                 seen = docs[1]["time_s"]
                 t = true_tensions(docs)
                 self.low, self.high, self.samples = min(self.low, t.min()), max(self.high, t.max()), self.samples + 1
+                low, high = self.by_kg.get(self.kg, (np.inf, -np.inf))
+                self.by_kg[self.kg] = (min(low, t.min()), max(high, t.max()))
             self.done.wait(0.03)
 
 
@@ -123,56 +135,58 @@ def test_the_arm_carries_payloads_between_seeded_poses(arm_sim: ArmSim) -> None:
         reported = [np.inf, -np.inf]
         watch = TrueTensions(arm_sim)
 
+        def go(posture: dict[str, list[float]], kg: float, **options: Any) -> Any:
+            return bus.move_to(
+                posture,
+                arm=kin,
+                timeout=t.wall(10.0),
+                tolerance=0.02,
+                sync_period=t.wall(0.004),
+                payload_kg=kg,
+                **options,
+            )
+
         def sample(_fraction: float, _error_mm: float) -> None:
             r = reported_tensions(bus)
             reported[0], reported[1] = min(reported[0], r.min()), max(reported[1], r.max())
 
         try:
-            base = posture_of(BASE)
             home = {name: [0.0] * kin.module(name).dof for name in NODES.values()}
             for n in NODES:  # the coupled arm is under gravity (docs/control.md)
                 bus.node(n).set((0x2111, 0), 1)
-            bus.move_to(home, arm=kin, timeout=t.wall(10.0), tolerance=0.02, sync_period=t.wall(0.004))
+            go(home, 0.0)
             watch.start()  # from taut cables on: before the first enable they hang at 0 N
-            for k, (kg, tip_mm) in enumerate(PAYLOADS.items()):
-                # At home the arm stands upright: no weight has a lever, so the payload goes on there.
-                bus.move_to(
-                    home, arm=kin, timeout=t.wall(10.0), tolerance=0.02, sync_period=t.wall(0.004), payload_kg=kg
-                )
+            for k, kg in enumerate(PAYLOADS):
+                # At home the arm stands upright: no weight has a lever, so the payload changes there.
+                go(home, kg)
                 assert cdra_sim.set_payload(kg, arm_sim.folder) == kg
-                bus.move_to(
-                    base, arm=kin, timeout=t.wall(10.0), tolerance=0.02, sync_period=t.wall(0.004), payload_kg=kg
-                )
-                for goal in seeded_goals(kin, kg, MOVES, seed=900 + k):
+                watch.kg = kg
+                base = posture_of(BASES[kg])
+                go(base, kg)
+                near = NEAR_5KG if kg >= 5.0 else None
+                for goal in seeded_goals(kin, kg, MOVES, seed=900 + k, base=BASES[kg], near=near):
                     # By the posture: the IK of its tool pose may pick another of the arm's
                     # redundant postures (3.41), whose path the draw did not check.
                     target = np.asarray(kin.tool_pose(posture_of(goal)), dtype=float)
-                    result = bus.move_to(
-                        posture_of(goal),
-                        arm=kin,
-                        timeout=t.wall(10.0),
-                        tolerance=0.02,
-                        sync_period=t.wall(0.004),
-                        on_progress=sample,
-                        payload_kg=kg,
-                    )
+                    result = go(posture_of(goal), kg, on_progress=sample)
                     docs = arm_sim.state_after(0.5)  # at rest
                     tip = float(np.linalg.norm(tool_position(docs) - target[:3, 3]))
                     results.append(
                         f"{kg:g} kg: tip {tip:.2f} mm from the target (reported {result.tool_error_mm:.2f} mm), "
                         f"tracking max {max(result.tracking_error.values()):.4f} rad"
                     )
-                    assert tip <= tip_mm, results[-1]
-                    bus.move_to(
-                        base, arm=kin, timeout=t.wall(10.0), tolerance=0.02, sync_period=t.wall(0.004), payload_kg=kg
-                    )
+                    assert tip <= TIP_MM, results[-1]
+                    go(base, kg)
+                go(home, kg)
         finally:
             watch.done.set()
             if watch.ident is not None:
                 watch.join(5.0)
     STATS.add(
         f"coupled arm acceptance: {len(results)} moves ({', '.join(results)}); true tensions over "
-        f"{watch.samples} state-file passes in [{watch.low:.1f}, {watch.high:.1f}] N; reported in "
+        f"{watch.samples} state-file passes in [{watch.low:.1f}, {watch.high:.1f}] N ("
+        + ", ".join(f"{kg:g} kg: [{lo:.1f}, {hi:.1f}] N" for kg, (lo, hi) in sorted(watch.by_kg.items()))
+        + f"); reported in "
         f"[{reported[0]:.1f}, {reported[1]:.1f}] N"
     )
     assert watch.samples > 10

@@ -64,7 +64,7 @@ PUBLISHED = [
     (0x2020, 3, R32, "rw"),
     (0x2021, 3, R32, "rw"),
     (0x2030, 1, U32, "rw"),
-    *[(0x2030, s, R32, "rw") for s in range(2, 6)],
+    *[(0x2030, s, R32, "rw") for s in range(2, 7)],
     (0x2040, MAX_CABLES, R32, "rw"),
     (0x2041, MAX_CABLES, R32, "rw"),
     *[(0x2050, s, R32, "rw") for s in range(1, 6)],
@@ -181,6 +181,9 @@ def test_cable_actuation_unit(ods: dict) -> None:
     assert cau[4].default == pytest.approx(300.0)
     assert cau[4].unit == "mm/s"
     assert cau[5].default == pytest.approx(250.0)
+    # k' (4.11): §5.2.1a asks T_max / k' < 0.5 % of a suitable cable, so k' >= 250 N / 0.005.
+    assert cau[6].default == pytest.approx(5.0e4) and cau[6].unit == "N"
+    assert cau[5].default / cau[6].default <= 0.005
     limits = ods[1][0x2060]
     assert 0 < limits[1].default < limits[2].default <= cau[5].default
 

@@ -12,28 +12,15 @@
 #include <tuple>
 
 #include "cdra/app/module_controller.h"
-#include "cdra/app/od_binding.h"
 #include "cdra/generated/prototype_arm.h"
 #include "module_plant.h"
+#include "node_defaults.h"
 #include "plant_hal.h"
 
 namespace cdra::sim {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
-
-// A freshly booted node's parameters (the EDS defaults) with the hybrid law.
-app::Parameters HybridDefaults(int module_index) {
-  app::od::Storage v = app::od::kDefaults;
-  app::ModuleParams module{};
-  app::GeometryParams geometry{};
-  app::DefaultModule(static_cast<uint8_t>(module_index + 1), &module,
-                     &geometry);
-  app::WriteModule(module, geometry, &v);
-  app::Parameters p = app::ReadParameters(v);
-  p.distribution.law = app::ControlLaw::kHybrid;
-  return p;
-}
 
 struct FastMove {
   int module_index;
@@ -57,7 +44,8 @@ TEST_P(HybridFastMove, ReachesAFarTargetWithoutTippingOver) {
   const FastMove& move = moves[std::get<0>(GetParam())];
   core::JointVector<float> target(move.dof);
   for (int i = 0; i < move.dof; ++i) target(i) = move.target[i];
-  app::Parameters p = HybridDefaults(move.module_index);
+  app::Parameters p = NodeDefaults(move.module_index);
+  p.distribution.law = app::ControlLaw::kHybrid;
   if (std::get<1>(GetParam())) {
     p.loop.position_kp = 20.0f;
     p.loop.position_kd = 0.3f;

@@ -12,6 +12,9 @@ CableUnits::CableUnits(const Parameters& p)
                      p.actuation.belt_ratio)),
       drum_radius_m_(p.actuation.drum_radius_mm * 1e-3f),
       belt_ratio_(p.actuation.belt_ratio) {
+  strain_per_n_ = p.actuation.cable_stiffness_n > 0.0f
+                      ? 1.0f / p.actuation.cable_stiffness_n
+                      : 0.0f;
   for (int i = 0; i < kMaxCables; ++i) {
     gain_[i] = p.sensors.gain_n_per_v[i];
     offset_[i] = p.sensors.offset_v[i];
@@ -30,6 +33,14 @@ int32_t CableUnits::Counts(float length_mm, int32_t home_counts,
                            float home_mm) const {
   const float wound = (home_mm - length_mm) / mm_per_count_;
   return home_counts + static_cast<int32_t>(std::lround(wound));
+}
+
+float CableUnits::StretchedMm(float free_mm, float tension_n) const {
+  return free_mm * (1.0f + strain_per_n_ * std::fmax(tension_n, 0.0f));
+}
+
+float CableUnits::FreeMm(float length_mm, float tension_n) const {
+  return length_mm / (1.0f + strain_per_n_ * std::fmax(tension_n, 0.0f));
 }
 
 float CableUnits::MotorTorque(float tension_n) const {

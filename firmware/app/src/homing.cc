@@ -82,9 +82,16 @@ bool Homing::Step(const ModuleController& c, const hal::Encoders& encoders,
   }
   window_s_ += dt;
   if (window_s_ < kSettleS) return false;
-  // At rest: this is the home pose. The zero whose lengths are the home
-  // lengths is the counts now.
-  for (int i = 0; i < cables; ++i) candidate_[i] = encoders.Counts(i);
+  // At rest: this is the home pose. The zero is the counts now, less the
+  // stretch of the home tensions: the encoders count free cable, which is
+  // FreeMm(home length) under them (cable_units.h).
+  for (int i = 0; i < cables; ++i) {
+    const float home_mm = c.parameters().geometry.home_length_mm[i];
+    const float stretch_mm = home_mm - c.units().FreeMm(home_mm, m.tension(i));
+    candidate_[i] = encoders.Counts(i) -
+                    static_cast<int32_t>(
+                        std::lround(stretch_mm / c.units().mm_per_count()));
+  }
   phase_ = Phase::kVerifying;
   window_s_ = 0.0f;
   return false;
@@ -95,8 +102,10 @@ float Homing::CheckResidual(const ModuleController& c,
   const Parameters& p = c.parameters();
   core::CableVector<float> l(p.cables());
   for (int i = 0; i < p.cables(); ++i) {
-    l(i) = c.units().LengthMm(encoders.Counts(i), candidate_[i],
-                              p.geometry.home_length_mm[i]);
+    l(i) = c.units().StretchedMm(
+        c.units().LengthMm(encoders.Counts(i), candidate_[i],
+                           p.geometry.home_length_mm[i]),
+        c.measurement().tension(i));
   }
   const core::ModuleFkResult<float> fk = core::SolveModuleFk(
       c.geometry(), l, core::Mat3<float>::Identity().eval());

@@ -59,13 +59,16 @@ void ModuleController::SetHomeCounts(const int32_t* counts) {
   home_cables_ = params_.cables();
   // The lengths move with the zero at once, so the rates see no jump (a
   // homing sets the zero while the loops run).
+  core::CableVector<float> free(home_cables_);
   for (int i = 0; i < home_cables_; ++i) {
     const float home_mm = params_.geometry.home_length_mm[i];
-    m_.length(i) += units_.LengthMm(0, counts[i], home_mm) -
-                    units_.LengthMm(0, home_counts_[i], home_mm);
+    free(i) = units_.FreeMm(m_.length(i), m_.tension(i)) +
+              units_.LengthMm(0, counts[i], home_mm) -
+              units_.LengthMm(0, home_counts_[i], home_mm);
+    m_.length(i) = units_.StretchedMm(free(i), m_.tension(i));
     home_counts_[i] = counts[i];
   }
-  rates_.Reset(m_.length);
+  rates_.Reset(free);
 }
 
 void ModuleController::Sense(const hal::Encoders& encoders,
@@ -77,8 +80,15 @@ void ModuleController::Sense(const hal::Encoders& encoders,
     m_.tension(i) = units_.SensorTension(i, sensors.Raw(i));
   }
   m_.tension = tension_filter_.Update(m_.tension, dt);
+  // The rates are the drums' (free cable), what the loops damp: the stretch
+  // rate would feed the tension's noise and transients back into them.
   rates_.Update(m_.length, dt);
   m_.rate = rates_.rate();
+  // The encoders count free cable; the position loop and the FK want the
+  // cables' lengths (cable_units.h).
+  for (int i = 0; i < m; ++i) {
+    m_.length(i) = units_.StretchedMm(m_.length(i), m_.tension(i));
+  }
 }
 
 void ModuleController::EstimatePose() {

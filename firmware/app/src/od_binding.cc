@@ -48,8 +48,12 @@ Parameters ReadParameters(const od::Storage& v) {
     p.geometry.upper_rad[k] = v.joint_upper_limit[k];
   }
   const od::CableActuationUnit& a = v.cable_actuation_unit;
-  p.actuation = {a.encoder_counts_per_motor_revolution, a.belt_ratio,
-                 a.drum_radius, a.maximum_spooling_speed, a.maximum_tension};
+  p.actuation = {a.encoder_counts_per_motor_revolution,
+                 a.belt_ratio,
+                 a.drum_radius,
+                 a.maximum_spooling_speed,
+                 a.maximum_tension,
+                 a.cable_stiffness};
   const od::LoopGains& g = v.loop_gains;
   p.loop = {g.position_kp, g.position_ki, g.position_kd, g.tension_kp,
             g.tension_ki};

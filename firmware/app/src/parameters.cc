@@ -48,7 +48,7 @@ ParamError CheckGeometry(int cables, const GeometryParams& g) {
 ParamError CheckActuation(const ActuationParams& a) {
   const bool ok = a.counts_per_rev > 0 && Positive(a.belt_ratio) &&
                   Positive(a.drum_radius_mm) && Positive(a.max_speed_mm_s) &&
-                  Positive(a.max_tension_n);
+                  Positive(a.max_tension_n) && NonNegative(a.cable_stiffness_n);
   return ok ? ParamError::kOk : ParamError::kActuation;
 }
 

@@ -460,21 +460,27 @@ TEST(App, TelemetryIsInTheEdsUnits) {
   const Parameters p = testing::FactoryParameters(2);
   const core::ModuleGeometry<float> g = ModuleGeometryOf(p);
   const CableUnits units(p);
-  // The encoders where the elbow at alpha = 0.3 rad puts them.
+  // The encoders where the elbow at alpha = 0.3 rad puts them: the free
+  // cable that is l long under the cable's tension (cable_units.h).
   core::JointVector<float> q(1);
   q(0) = 0.3f;
   const core::CableVector<float> l =
       core::CableLengths(g, core::ModuleRotation(g, q));
-  for (int i = 0; i < 2; ++i) {
-    h.encoders.counts[i] = units.Counts(l(i), 0, p.geometry.home_length_mm[i]);
-  }
+  const float tension[2] = {0.0f, 37.5f};
   h.echo_tensions = false;
+  h.sensors.volts[0] = 0.0f;
   h.sensors.volts[1] = 1.5f;  // 37.5 N at 25 N/V
+  for (int i = 0; i < 2; ++i) {
+    h.encoders.counts[i] = units.Counts(units.FreeMm(l(i), tension[i]), 0,
+                                        p.geometry.home_length_mm[i]);
+  }
   h.Run(20);
-  const float length0 =
-      units.LengthMm(h.encoders.counts[0], 0, p.geometry.home_length_mm[0]);
-  EXPECT_EQ(h.Read(0x2200, 1),
-            static_cast<uint32_t>(std::lround(length0 / 0.01f)));
+  const float length1 = units.StretchedMm(
+      units.LengthMm(h.encoders.counts[1], 0, p.geometry.home_length_mm[1]),
+      tension[1]);
+  EXPECT_NEAR(length1, l(1), 0.005f);
+  EXPECT_EQ(h.Read(0x2200, 2),
+            static_cast<uint32_t>(std::lround(length1 / 0.01f)));
   EXPECT_EQ(static_cast<int16_t>(h.Read(0x2201, 2)), 3750);
   EXPECT_NEAR(static_cast<int16_t>(h.Read(0x2202, 1)), 3000, 3);  // 1e-4 rad
   EXPECT_LT(h.Read(0x2203, 0), 2u);  // FK residual under 0.02 mm

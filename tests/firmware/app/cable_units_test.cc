@@ -59,6 +59,24 @@ TEST(CableUnits, CountsAndLengthsRoundTrip) {
   EXPECT_NEAR(u.LengthMm(big + 1, big, home), home - u.mm_per_count(), 1e-5);
 }
 
+TEST(CableUnits, ACableUnderTensionIsLongerByTOverKPrimeOfItsFreeLength) {
+  Parameters p = FactoryParameters(testing::kElbow);
+  // k' = 5e4 N (0x2030 sub 6): at the 250 N rating, 0.5 % (§5.2.1a, 4.11).
+  EXPECT_FLOAT_EQ(p.actuation.cable_stiffness_n, 5.0e4f);
+  const CableUnits u(p);
+  EXPECT_NEAR(u.StretchedMm(150.0f, 250.0f), 150.75f, 1e-4f);
+  EXPECT_FLOAT_EQ(u.StretchedMm(150.0f, 0.0f), 150.0f);
+  // A negative reading (noise on a slack cable) does not shorten it.
+  EXPECT_FLOAT_EQ(u.StretchedMm(150.0f, -3.0f), 150.0f);
+  for (float t : {0.0f, 5.0f, 80.0f, 250.0f}) {
+    EXPECT_NEAR(u.FreeMm(u.StretchedMm(123.4f, t), t), 123.4f, 1e-4f) << t;
+  }
+  p.actuation.cable_stiffness_n = 0.0f;  // rigid
+  const CableUnits rigid(p);
+  EXPECT_FLOAT_EQ(rigid.StretchedMm(150.0f, 250.0f), 150.0f);
+  EXPECT_FLOAT_EQ(rigid.FreeMm(150.0f, 250.0f), 150.0f);
+}
+
 TEST(CableUnits, TensionSensorsAreCalibratedByGainAndOffset) {
   Parameters p = FactoryParameters(testing::kElbow);
   EXPECT_FLOAT_EQ(p.sensors.gain_n_per_v[0], 25.0f);  // EDS default, N/V

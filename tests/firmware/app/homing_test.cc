@@ -104,15 +104,23 @@ TEST(Homing, ZeroesEveryEncoderWhereTheCablesHaveTheirHomeLengths) {
     EXPECT_NEAR(s.LengthError(i), 0.0f, Homing::kSettleBandMm) << i;
   }
   // The slack cable's home moved from its power-on count by the 3 mm wound
-  // in and its stretch, the others' by their stretch only.
-  const float mm_per_count = h.app->controller().units().LengthMm(0, 1, 0.0f);
+  // in and its stretch in the plant, the others' by that stretch only; less,
+  // for each, the stretch the controller expects of its home length under
+  // the home tension, l - l / (1 + T/k') (4.11, cable_units.h): the zero is
+  // that of the free cable.
+  const CableUnits& units = h.app->controller().units();
+  const float mm_per_count = units.LengthMm(0, 1, 0.0f);
   const double k_n_per_mm =
       testing::CablePlant::Config{}.cable_stiffness * 1e-3;
   for (int i = 0; i < s.p.cables(); ++i) {
     const float moved =
         (h.app->controller().home_counts(i) - boot[i]) * mm_per_count;
-    const double stretch = h.plant->Tensions()(i) / k_n_per_mm;
-    EXPECT_NEAR(moved, (i == 0 ? 3.0 : 0.0) + stretch, 0.02) << i;
+    const double t = h.plant->Tensions()(i);
+    const float home = s.p.geometry.home_length_mm[i];
+    const double expected = home - units.FreeMm(home, static_cast<float>(t));
+    EXPECT_GT(expected, 0.01) << i;
+    EXPECT_NEAR(moved, (i == 0 ? 3.0 : 0.0) + t / k_n_per_mm - expected, 0.02)
+        << i;
   }
 }
 

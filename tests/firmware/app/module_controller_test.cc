@@ -580,10 +580,15 @@ TEST(ModuleController, SensingConvertsCountsAndVolts) {
   sensors.volts[1] = 0.4f;
   c.Sense(enc, sensors, kDt);
   const double per_count = 2 * M_PI * 10.0 / 16000.0;
-  EXPECT_NEAR(c.measurement().length(0),
-              p.geometry.home_length_mm[0] - 2546 * per_count, 1e-3);
-  EXPECT_NEAR(c.measurement().length(1),
-              p.geometry.home_length_mm[1] + 1273 * per_count, 1e-3);
+  // The free cable the counts give, stretched by T/k' (4.11; k' = 5e4 N).
+  EXPECT_NEAR(
+      c.measurement().length(0),
+      (p.geometry.home_length_mm[0] - 2546 * per_count) * (1.0 + 50.0 / 5e4),
+      1e-3);
+  EXPECT_NEAR(
+      c.measurement().length(1),
+      (p.geometry.home_length_mm[1] + 1273 * per_count) * (1.0 + 10.0 / 5e4),
+      1e-3);
   EXPECT_NEAR(c.measurement().tension(0), 50.0f, 1e-4f);
   EXPECT_NEAR(c.measurement().tension(1), 10.0f, 1e-4f);
 }

@@ -65,8 +65,9 @@ struct ActuationParams {
   uint32_t counts_per_rev;  // encoder counts per motor revolution
   float belt_ratio;         // motor revolutions per drum revolution
   float drum_radius_mm;
-  float max_speed_mm_s;  // spooling speed limit
-  float max_tension_n;   // the unit's rating: no command above it
+  float max_speed_mm_s;     // spooling speed limit
+  float max_tension_n;      // the unit's rating: no command above it
+  float cable_stiffness_n;  // k' (4.11); 0: rigid cables (cable_units.h)
 };
 
 // 0x2040, 0x2041: the strain-gauge bridges are linear in the load (§5.3.2,
