@@ -79,7 +79,7 @@ def test_parameter_names() -> None:
     for name in ("drum_radius", "DRUM RADIUS", "Cable actuation unit.Drum radius", "0x2030:3", "0x2030:0x03"):
         assert index.variable(name) is drum
     assert index.variable("Cable base point x[2]").subindex == 2
-    assert [v.subindex for v in index.lookup("Cable actuation unit")] == [1, 2, 3, 4, 5]
+    assert [v.subindex for v in index.lookup("Cable actuation unit")] == [1, 2, 3, 4, 5, 6]
     assert index.variable("TPDO2 communication parameter.Transmission type").index == 0x1801
     assert index.variable("COB-ID EMCY").default == 0x82  # $NODEID resolved for node 2
     for bad, message in (
