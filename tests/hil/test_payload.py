@@ -37,6 +37,7 @@ from cdra.bus.errors import ParameterError
 TIP_MM = 2.5
 PAYLOADS = (1.0, 2.0, 5.0)  # kg
 MOVES = 2  # per payload
+REST_S = 1.0  # virtual s after the arrival (within 0.02 rad) at which the arm is taken to be at rest
 T_MIN = 5.0  # N, 0x2060 sub 1
 T_MAX = 250.0  # N
 # Every move starts and ends at its payload's base: a posture off the vertical (at theta = 0 phi is
@@ -81,6 +82,12 @@ def seeded_goals(
         if within and feasible_path(arm, base, q, kg):
             goals.append(q)
     return goals
+
+
+def reported_tool(bus: cdra.bus.ArmBus, kin: cdra.Arm) -> np.ndarray:
+    """The tool pose of the joints the modules report (TPDO1), chain (3.35)."""
+    joints = {name: bus.node(n).telemetry().joints[: kin.module(name).dof] for n, name in NODES.items()}
+    return np.asarray(kin.tool_pose(joints), dtype=float)
 
 
 def true_tensions(docs: dict[int, dict[str, Any]]) -> np.ndarray:
@@ -169,11 +176,13 @@ def test_the_arm_carries_payloads_between_seeded_poses(arm_sim: ArmSim) -> None:
                     # redundant postures (3.41), whose path the draw did not check.
                     target = np.asarray(kin.tool_pose(posture_of(goal)), dtype=float)
                     result = go(posture_of(goal), kg, on_progress=sample)
-                    docs = arm_sim.state_after(0.5)  # at rest
+                    docs = arm_sim.state_after(REST_S)
                     tip = float(np.linalg.norm(tool_position(docs) - target[:3, 3]))
+                    reported_tip = float(np.linalg.norm(reported_tool(bus, kin)[:3, 3] - target[:3, 3]))
                     results.append(
-                        f"{kg:g} kg: tip {tip:.2f} mm from the target (reported {result.tool_error_mm:.2f} mm), "
-                        f"tracking max {max(result.tracking_error.values()):.4f} rad"
+                        f"{kg:g} kg: tip {tip:.2f} mm from the target at rest (reported {reported_tip:.2f} mm; "
+                        f"{result.tool_error_mm:.2f} mm on arrival), tracking max "
+                        f"{max(result.tracking_error.values()):.4f} rad"
                     )
                     assert tip <= TIP_MM, results[-1]
                     go(base, kg)
