@@ -1,7 +1,9 @@
-"""The hybrid position-force law (thesis §5.3.1) in the real firmware, chosen over the bus: with
-0x2070 sub 2 = 0 and the stiffer loop gains it wants (docs/control.md), a module moved by
-`cdra.bus.move_node` reaches its target on the sim's true plant, keeps n of its cables on position
-(0x2204, bit i for cable i + 1) with N_force well conditioned (0x2205), and every cable stays taut."""
+"""The control laws of the position modes (thesis §5.3.1) in the real firmware: the hybrid law is
+the default (0x2070 sub 2 = 0, with the EDS default loop gains, docs/control.md), and a module moved
+by `cdra.bus.move_node` reaches its target on the sim's true plant, keeps n of its cables on position
+(0x2204, bit i for cable i + 1) with N_force well conditioned (0x2205), and every cable stays taut;
+the all-position law, chosen over the bus (0x2070 sub 2 = 1), reaches it with every cable on
+position and no conditioning to report."""
 
 from __future__ import annotations
 
@@ -13,21 +15,21 @@ import cdra.bus
 
 # node: (target joint angles, degrees of freedom)
 MOVES = {2: [0.4], 1: [0.2, 0.3, 0.1]}
-# 0x2050 sub 1 position Kp (N/mm), sub 3 position Kd (N s/mm), sub 4 tension Kp.
-HYBRID_GAINS = {1: 20.0, 3: 0.3, 4: 0.3}
+HYBRID, ALL_POSITION = 0, 1  # 0x2070 sub 2
+CABLES = {1: 6, 2: 2}
 
 
+@pytest.mark.parametrize("law", [HYBRID, ALL_POSITION])
 @pytest.mark.parametrize("node_id", sorted(MOVES))
-def test_the_hybrid_law_chosen_over_the_bus(clean: Host, sims: Sims, node_id: int) -> None:
+def test_each_law_reaches_the_target(clean: Host, sims: Sims, node_id: int, law: int) -> None:
     h, t = clean, clean.transport
     target = MOVES[node_id]
     sims.power_cycle(node_id, h.arm)
     h.dirty.add(node_id)  # settle() power-cycles it: the defaults (not stored) come back
     node = h.node(node_id)
-    assert node.get((0x2070, 2)) == 1, "the all-position law is the default"
-    node.set((0x2070, 2), 0)
-    for sub, gain in HYBRID_GAINS.items():
-        node.set((0x2050, sub), gain)
+    assert node.get((0x2070, 2)) == HYBRID, "the hybrid law is the default"
+    if law != HYBRID:
+        node.set((0x2070, 2), law)
     result = cdra.bus.move_node(h.arm, node, target, tolerance=0.02, timeout=t.wall(6.0), sync_period=t.wall(0.004))
     assert result.state.name == "OPERATION_ENABLED", node.fault_text()
     truth = sims.truth_after(node_id, sims.truth(node_id)["time_s"] + 0.3)
@@ -35,11 +37,16 @@ def test_the_hybrid_law_chosen_over_the_bus(clean: Host, sims: Sims, node_id: in
     mask = int(node.get((0x2204, 0)))
     conditioning = float(node.get((0x2205, 0)))
     tensions = np.array(truth["tensions_n"])
+    name = "hybrid law" if law == HYBRID else "all-position law"
     STATS.add(
-        f"{t.name}: hybrid law, node {node_id} to {target}: true {true.round(4).tolist()}, position "
+        f"{t.name}: {name}, node {node_id} to {target}: true {true.round(4).tolist()}, position "
         f"cables 0x{mask:02x}, conditioning {conditioning:.2f}, tensions {tensions.round(1).tolist()} N"
     )
     assert np.abs(true - np.array(target)).max() < 0.02
-    assert bin(mask).count("1") == len(target), f"0x{mask:02x}"
-    assert 0.3 < conditioning <= 1.0
+    if law == HYBRID:
+        assert bin(mask).count("1") == len(target), f"0x{mask:02x}"
+        assert 0.3 < conditioning <= 1.0
+    else:
+        assert mask == (1 << CABLES[node_id]) - 1, f"0x{mask:02x}"
+        assert conditioning == 0.0
     assert tensions.min() > 4.5, tensions

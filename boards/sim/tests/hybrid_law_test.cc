@@ -28,9 +28,10 @@ struct FastMove {
   float target[3];
 };
 
-// (module index, stiff): the EDS default gains, or the stiffer ones the
-// slow far moves of docs/control.md use (position Kp 20 N/mm, Kd 0.3 N s/mm,
-// tension Kp 0.3), with which the platform tipped over.
+// (module index, soft): the EDS default gains (position Kp 20 N/mm, Kd 0.3
+// N s/mm, tension Kp 0.3), with which the platform tipped over before the
+// force cables took their share, or the softer ones that were the defaults
+// before the hybrid law was (Kp 5, Kd 0.1, tension Kp 1).
 class HybridFastMove : public ::testing::TestWithParam<std::tuple<int, bool>> {
 };
 
@@ -45,11 +46,11 @@ TEST_P(HybridFastMove, ReachesAFarTargetWithoutTippingOver) {
   core::JointVector<float> target(move.dof);
   for (int i = 0; i < move.dof; ++i) target(i) = move.target[i];
   app::Parameters p = NodeDefaults(move.module_index);
-  p.distribution.law = app::ControlLaw::kHybrid;
+  ASSERT_EQ(p.distribution.law, app::ControlLaw::kHybrid);
   if (std::get<1>(GetParam())) {
-    p.loop.position_kp = 20.0f;
-    p.loop.position_kd = 0.3f;
-    p.loop.tension_kp = 0.3f;
+    p.loop.position_kp = 5.0f;
+    p.loop.position_kd = 0.1f;
+    p.loop.tension_kp = 1.0f;
   }
   PlantParams pp;
   pp.platform = DefaultPlatform(move.module_index);

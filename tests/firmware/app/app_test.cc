@@ -140,7 +140,8 @@ TEST(App, ParametersSurviveSaveAndPowerCycle) {
   EXPECT_EQ(h.Set<uint32_t>(0x1011, 1, kLoad), 0u);
   EXPECT_FLOAT_EQ(h.ReadFloat(0x2050, 1), 7.5f);
   h.PowerOn();
-  EXPECT_FLOAT_EQ(h.ReadFloat(0x2050, 1), 5.0f);  // the EDS default
+  EXPECT_FLOAT_EQ(h.ReadFloat(0x2050, 1),
+                  od::kDefaults.loop_gains.position_kp);  // the EDS default
   EXPECT_EQ(h.Read(0x2000, 1), 3u);  // and the factory geometry again
 }
 
@@ -170,7 +171,8 @@ TEST(App, CorruptStorageIsReportedAndDefaultsLoad) {
   h.Run(2);
   const std::vector<uint16_t> codes = h.EmcyCodes();
   EXPECT_NE(std::find(codes.begin(), codes.end(), 0x5530), codes.end());
-  EXPECT_FLOAT_EQ(h.ReadFloat(0x2050, 1), 5.0f);
+  EXPECT_FLOAT_EQ(h.ReadFloat(0x2050, 1),
+                  od::kDefaults.loop_gains.position_kp);
   EXPECT_EQ(h.app->parameter_error(), ParamError::kOk);
 }
 

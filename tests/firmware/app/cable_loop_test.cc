@@ -21,9 +21,18 @@ CableVector<float> V(std::initializer_list<float> x) {
 
 CableProjector NoNullSpace(int m) { return CableProjector::Zero(m, m); }
 
+// The elbow's factory parameters with the gains the hand computations below
+// use (position kp 5, ki 0, kd 0.1; tension kp 1, ki 10), not whatever the
+// EDS defaults are.
+Parameters HandGains(uint8_t node = testing::kElbow) {
+  Parameters p = FactoryParameters(node);
+  p.loop = {5.0f, 0.0f, 0.1f, 1.0f, 10.0f};
+  return p;
+}
+
 // Unclipped, the loop is T = T_ff + kp e + kd (w_ref - w).
 TEST(CableLoop, UnclippedItIsAPdWithRateFeedForward) {
-  const Parameters p = FactoryParameters(testing::kElbow);  // kp 5, kd 0.1
+  const Parameters p = HandGains();  // kp 5, kd 0.1
   CableLoop loop(p);
   // Cable 0: 2 mm too long, paying out at 10 mm/s, reference still.
   // Cable 1: 1 mm too short, reference winding in at 20 mm/s.
@@ -37,7 +46,7 @@ TEST(CableLoop, UnclippedItIsAPdWithRateFeedForward) {
 }
 
 TEST(CableLoop, TensionsAreClippedToTheirBounds) {
-  const Parameters p = FactoryParameters(testing::kElbow);
+  const Parameters p = HandGains();
   CableLoop loop(p);
   // 50 mm too long: 250 N of P term; 10 mm too short: -50 N.
   const CableLoopOutput out =
@@ -58,7 +67,7 @@ TEST(CableLoop, TensionsAreClippedToTheirBounds) {
 // The speed governor: at v_max the position error may not drive the drum
 // faster; the damping then brakes it.
 TEST(CableLoop, TheSpoolingSpeedIsGoverned) {
-  const Parameters p = FactoryParameters(testing::kElbow);
+  const Parameters p = HandGains();
   CableLoop loop(p);
   const float vmax = p.actuation.max_speed_mm_s;
   const float kd = p.loop.position_kd;
@@ -79,7 +88,7 @@ TEST(CableLoop, TheSpoolingSpeedIsGoverned) {
 }
 
 TEST(CableLoop, TheIntegralWorksOnlyOnTheMotionPart) {
-  Parameters p = FactoryParameters(testing::kElbow);
+  Parameters p = HandGains();
   p.loop.position_ki = 10.0f;
   // A null space along (1, 1)/sqrt 2: an error of +1 mm on both cables is
   // pure stretch and is not integrated; (+1, -1) is motion and is.
@@ -103,7 +112,7 @@ TEST(CableLoop, TheIntegralWorksOnlyOnTheMotionPart) {
 }
 
 TEST(CableLoop, TheIntegralDoesNotWindUpAgainstAClip) {
-  Parameters p = FactoryParameters(testing::kElbow);
+  Parameters p = HandGains();
   p.loop.position_ki = 10.0f;
   CableLoop loop(p);
   // 50 mm too long for 10 s: clipped all along.
@@ -124,7 +133,7 @@ TEST(CableLoop, TheIntegralDoesNotWindUpAgainstAClip) {
 // cable whose winding accelerates (l_ddot < 0) gets M |l_ddot| more, one
 // whose winding decelerates less; a Reset or an inertia of 0 drops it.
 TEST(CableLoop, TheReferenceAccelerationIsFedThroughTheDriveInertia) {
-  Parameters p = FactoryParameters(testing::kElbow);
+  Parameters p = HandGains();
   p.feedforward.drive_inertia_kg_m2 = 1e-5f;
   ASSERT_EQ(Validate(p), ParamError::kOk);
   ASSERT_FLOAT_EQ(p.actuation.belt_ratio, 4.0f);
@@ -152,7 +161,7 @@ TEST(CableLoop, TheReferenceAccelerationIsFedThroughTheDriveInertia) {
 // one, toward what the PID asks; the first step after a Reset is not
 // limited; a slewed step counts as a clip (no wind-up, tension_limited).
 TEST(CableLoop, TheSlewLimitBoundsTheOutputsRate) {
-  Parameters p = FactoryParameters(testing::kElbow);  // kp 5
+  Parameters p = HandGains();  // kp 5
   p.output.tension_slew_n_per_s = 1000.0f;            // 1 N per 1 ms step
   ASSERT_EQ(Validate(p), ParamError::kOk);
   CableLoop loop(p);
@@ -183,14 +192,14 @@ TEST(CableLoop, TheSlewLimitBoundsTheOutputsRate) {
   out = loop.Position(long0, still, ref, still, ff, NoNullSpace(2), dt);
   EXPECT_NEAR(out.tension(0), 50.0f, 1e-3f);
   // 0, the default, is no limit.
-  CableLoop free(FactoryParameters(testing::kElbow));
+  CableLoop free(HandGains());
   free.Position(ref, still, ref, still, ff, NoNullSpace(2), dt);
   out = free.Position(long0, still, ref, still, ff, NoNullSpace(2), dt);
   EXPECT_NEAR(out.tension(0), 50.0f, 1e-2f);
 }
 
 TEST(CableLoop, TheTensionLoopIsAPiWithDamping) {
-  const Parameters p = FactoryParameters(testing::kElbow);  // kp_t 1, ki_t 10
+  const Parameters p = HandGains();  // kp_t 1, ki_t 10
   CableLoop loop(p);
   const CableLoopOutput out = loop.Tension(V({40.0f, 60.0f}), V({0.0f, 5.0f}),
                                            V({50.0f, 50.0f}), 1e-3f);
@@ -209,7 +218,7 @@ TEST(CableLoop, TheTensionLoopIsAPiWithDamping) {
 TEST(CableLoop, NoCommandEverLeavesTheTensionBounds) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  Parameters p = FactoryParameters(testing::kShoulder);
+  Parameters p = HandGains(testing::kShoulder);
   p.loop.position_ki = 50.0f;
   p.loop.tension_ki = 50.0f;
   CableLoop loop(p);

@@ -185,9 +185,11 @@ TEST(ModuleController, IntegralActionRemovesTheSteadyStateError) {
 }
 
 // The feed-forward is the optimal tensions at the reference pose (5.1): the
-// minimum-norm ones within [lower level, T_max] with no wrench to carry,
-// and at rest every cable carries its optimum within 10 % (the PID adds what
-// the stretch of the cables asks for).
+// minimum-norm ones within [lower level, T_max] for the moment D the law
+// carries (no load here: zero, or under the default hybrid law the small
+// moment its position cables' integral action estimates), and at rest every
+// cable carries its optimum within 10 % (the loops add what the stretch of
+// the cables asks for).
 TEST(ModuleController, TheFeedforwardIsTheOptimalTensions) {
   for (uint8_t node : {testing::kShoulder, testing::kElbow, testing::kWrist}) {
     Parameters p = FactoryParameters(node);
@@ -202,9 +204,9 @@ TEST(ModuleController, TheFeedforwardIsTheOptimalTensions) {
     const core::ModuleGeometry<float>& g = c.geometry();
     const core::StructureMatrix<float> A = core::Structure(
         g, core::ComputeCables(g, core::ModuleRotation(g, target)));
+    EXPECT_LT(c.wrench().norm(), 50.0f) << int{node};  // N mm
     const core::TensionSolution<float> optimum = core::MinimumNormTensions(
-        A, core::WrenchVector<float>::Zero(p.dof()).eval(),
-        p.distribution.lower_level_n, p.CommandMaxTension());
+        A, c.wrench(), p.distribution.lower_level_n, p.CommandMaxTension());
     ASSERT_EQ(optimum.status, core::TensionStatus::kOptimal);
     ASSERT_TRUE(c.distribution_feasible());
     const core::CableVector<double> t = rig.plant.Tensions();
@@ -593,20 +595,13 @@ TEST(ModuleController, SensingConvertsCountsAndVolts) {
   EXPECT_NEAR(c.measurement().tension(1), 10.0f, 1e-4f);
 }
 
-// The hybrid law (§5.3.1, 0x2070 sub 2 = 0) with the stiffer position
-// loops it needs (position Kp 20 N/mm, Kd 0.3 N s/mm, tension Kp 0.3): n
-// position cables hold the pose against the constant tensions of the other
-// m - n, so a soft position loop (Kp 5) lets the force cables' tensions,
-// which do not follow a pose error, push the wrist over into another pose.
-Parameters HybridParameters(uint8_t node) {
-  Parameters p = FactoryParameters(node);
-  p.distribution.law = ControlLaw::kHybrid;
-  p.loop.position_kp = 20.0f;
-  p.loop.position_kd = 0.3f;
-  p.loop.tension_kp = 0.3f;
-  return p;
-}
-
+// The hybrid law (§5.3.1, 0x2070 sub 2 = 0), the default, with the gains it
+// needs as the EDS defaults (position Kp 20 N/mm, Kd 0.3 N s/mm, tension Kp
+// 0.3): n position cables hold the pose against the constant tensions of the
+// other m - n, so a soft position loop (Kp 5, the default before) let the
+// force cables' tensions, which do not follow a pose error, push the wrist
+// over into another pose; the tension PI's Kp 1 rang on this plant's stiff
+// cables.
 class HybridLaw : public ::testing::TestWithParam<int> {};
 
 // Each module reaches its target under the hybrid law: n cables on
@@ -615,7 +610,7 @@ class HybridLaw : public ::testing::TestWithParam<int> {};
 // [T_min, T_max], the platform within 3 degrees (a PD, as above).
 TEST_P(HybridLaw, EachModuleReachesItsTarget) {
   const Case c = FarTarget(GetParam());
-  Rig rig(HybridParameters(c.node));
+  Rig rig(FactoryParameters(c.node));
   rig.controller.Engage(Mode::kJointAngles);
   ASSERT_EQ(Target(rig.controller, c.target), SetpointResult::kAccepted);
   rig.Run(4.0);
@@ -643,7 +638,7 @@ INSTANTIATE_TEST_SUITE_P(PrototypeModules, HybridLaw,
 // to the moment that balances the load, A t = D (§4.3), and the elbow
 // holds its target.
 TEST(HybridLawLoad, AnUnknownLoadBecomesTheWrenchTheOptimumCarries) {
-  Parameters p = HybridParameters(testing::kElbow);
+  Parameters p = FactoryParameters(testing::kElbow);
   p.loop.position_ki = 20.0f;
   CablePlant::Config loaded;
   loaded.load_nm = core::Vec3<double>(0.0, 2.0, 0.0);
@@ -660,11 +655,21 @@ TEST(HybridLawLoad, AnUnknownLoadBecomesTheWrenchTheOptimumCarries) {
   EXPECT_GE(rig.min_command, p.limits.min_tension_n);
 }
 
-// The all-position law (the default, 0x2070 sub 2 = 1) has every cable on
-// position and reports no conditioning: there is no N_force to condition.
+// The hybrid law is the default position law, with its gains (above).
+TEST(HybridLawLoad, TheHybridLawIsTheDefault) {
+  const Parameters p = FactoryParameters(testing::kShoulder);
+  EXPECT_EQ(p.distribution.law, ControlLaw::kHybrid);
+  EXPECT_EQ(p.loop.position_kp, 20.0f);
+  EXPECT_EQ(p.loop.position_kd, 0.3f);
+  EXPECT_EQ(p.loop.tension_kp, 0.3f);
+}
+
+// The all-position law (0x2070 sub 2 = 1) has every cable on position and
+// reports no conditioning: there is no N_force to condition.
 TEST(HybridLawLoad, TheAllPositionLawKeepsEveryCableOnPosition) {
-  Rig rig(FactoryParameters(testing::kShoulder));
-  ASSERT_EQ(rig.p.distribution.law, ControlLaw::kPosition);
+  Parameters p = FactoryParameters(testing::kShoulder);
+  p.distribution.law = ControlLaw::kPosition;
+  Rig rig(p);
   rig.controller.Engage(Mode::kJointAngles);
   ASSERT_EQ(Target(rig.controller, Joints({0.3f, 0.2f, 0.1f})),
             SetpointResult::kAccepted);
@@ -697,8 +702,9 @@ TEST(ModuleController, TheTensionSignalIsLowPassFiltered) {
 }
 
 // The tension loop closes on the filtered signal. The filter's lag costs
-// phase: on this stiff plant the default Kp of 1 goes unstable below a
-// cut-off of about 300 Hz, while a Kp of 0.2 tracks through 20-200 Hz
+// phase: on this stiff plant a Kp of 1 (the default before 0.3) goes
+// unstable below a cut-off of about 300 Hz, while a Kp of 0.2 tracks through
+// 20-200 Hz
 // (docs/control.md, Tunables).
 TEST(ModuleController, TheTensionLoopTracksThroughTheFilter) {
   Parameters p = FactoryParameters(testing::kElbow);

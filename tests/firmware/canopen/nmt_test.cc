@@ -118,7 +118,8 @@ TEST(Nmt, ResetNodeReloadsEverything) {
   h.dict.values().cable_length[0] = 123;
   h.Nmt(0x81, 0);
   EXPECT_EQ(h.dict.values().producer_heartbeat_time, 100);
-  EXPECT_EQ(h.dict.values().loop_gains.position_kp, 5.0f);
+  EXPECT_EQ(h.dict.values().loop_gains.position_kp,
+            od::kDefaults.loop_gains.position_kp);
   EXPECT_EQ(h.dict.values().cable_length[0], 0);
   EXPECT_EQ(h.SentWithId(0x701), std::vector<std::string>{"00"});
   EXPECT_EQ(h.listener.resets.back(), ResetKind::kNode);

@@ -95,7 +95,8 @@ TEST(ObjectDictionary, LoadDefaultsTouchesOnlyItsArea) {
   EXPECT_EQ(d.values().producer_heartbeat_time, 100);
   EXPECT_EQ(d.values().loop_gains.position_kp, 1.0f);
   d.od().LoadDefaults(OdArea::kApplication, 1);
-  EXPECT_EQ(d.values().loop_gains.position_kp, 5.0f);
+  EXPECT_EQ(d.values().loop_gains.position_kp,
+            od::kDefaults.loop_gains.position_kp);
 }
 
 TEST(ObjectDictionary, ChecksLengths) {

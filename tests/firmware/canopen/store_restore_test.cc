@@ -70,7 +70,8 @@ TEST_F(StoreRestoreTest, RestoreTakesEffectAtTheNextReset) {
             DownloadResponse(0x1011, 3));
   EXPECT_EQ(h_.dict.values().loop_gains.position_kp, 8.0f);  // until reset
   Reset();
-  EXPECT_EQ(h_.dict.values().loop_gains.position_kp, 5.0f);
+  EXPECT_EQ(h_.dict.values().loop_gains.position_kp,
+            od::kDefaults.loop_gains.position_kp);
   EXPECT_EQ(h_.dict.values().producer_heartbeat_time, 300);
   EXPECT_EQ(h_.Sdo(DownloadRequest(0x1011, 1, kLoad)),
             DownloadResponse(0x1011, 1));
