@@ -171,8 +171,7 @@ TEST(App, CorruptStorageIsReportedAndDefaultsLoad) {
   h.Run(2);
   const std::vector<uint16_t> codes = h.EmcyCodes();
   EXPECT_NE(std::find(codes.begin(), codes.end(), 0x5530), codes.end());
-  EXPECT_FLOAT_EQ(h.ReadFloat(0x2050, 1),
-                  od::kDefaults.loop_gains.position_kp);
+  EXPECT_FLOAT_EQ(h.ReadFloat(0x2050, 1), od::kDefaults.loop_gains.position_kp);
   EXPECT_EQ(h.app->parameter_error(), ParamError::kOk);
 }
 

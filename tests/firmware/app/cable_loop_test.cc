@@ -161,8 +161,8 @@ TEST(CableLoop, TheReferenceAccelerationIsFedThroughTheDriveInertia) {
 // one, toward what the PID asks; the first step after a Reset is not
 // limited; a slewed step counts as a clip (no wind-up, tension_limited).
 TEST(CableLoop, TheSlewLimitBoundsTheOutputsRate) {
-  Parameters p = HandGains();  // kp 5
-  p.output.tension_slew_n_per_s = 1000.0f;            // 1 N per 1 ms step
+  Parameters p = HandGains();               // kp 5
+  p.output.tension_slew_n_per_s = 1000.0f;  // 1 N per 1 ms step
   ASSERT_EQ(Validate(p), ParamError::kOk);
   CableLoop loop(p);
   const float dt = 1e-3f;
