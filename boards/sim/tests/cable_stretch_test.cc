@@ -12,12 +12,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "cdra/app/module_controller.h"
 #include "cdra/core/cable_kinematics.h"
-#include "cdra/generated/prototype_arm.h"
-#include "module_plant.h"
-#include "node_defaults.h"
-#include "plant_hal.h"
+#include "controlled_module.h"
 
 namespace cdra::sim {
 namespace {
@@ -39,40 +35,23 @@ Hold HoldUnderLoad(float k_prime_n) {
   constexpr int kShoulder = 0;
   app::Parameters p = NodeDefaults(kShoulder);
   p.actuation.cable_stiffness_n = k_prime_n;
-  PlantParams pp;
-  pp.platform = DefaultPlatform(kShoulder);
-  const core::ModuleGeometry<double> g =
-      generated::PrototypeArm<double>().module[kShoulder];
-  ModulePlant plant(g, pp);
-  PlantEncoders encoders(plant);
-  PlantTensionSensors sensors(plant);
-  PlantMotors motors(plant);
-  app::ModuleController c;
-  c.Configure(p, app::SetpointGenerator::Limits{}, encoders);
-  c.Engage(app::Mode::kJointAngles);
+  ControlledModule m(kShoulder, p);
   core::JointVector<float> target(3);
   target << 0.0f, 0.3f, 0.0f;
-  bool sent = false;
-  const int steps_per_ms = static_cast<int>(1000 / plant.step_us());
   for (int k = 0; k < 4000; ++k) {
-    if (k == 300) {  // the load, and its moment fed forward as gravity's is
-      plant.SetGravityMoment(Eigen::Vector3d(0.0, 3.0, 0.0));
+    if (k == ControlledModule::kSendAfterMs) {
+      // The load, and its moment fed forward as gravity's is.
+      m.plant.SetGravityMoment(Eigen::Vector3d(0.0, 3.0, 0.0));
       core::WrenchVector<float> d = core::WrenchVector<float>::Zero(3);
       d(1) = -3000.0f;  // N mm: what the cables exert, A t = D (4.1)
-      c.set_known_moment(d);
+      m.controller.set_known_moment(d);
     }
-    for (int s = 0; s < steps_per_ms; ++s) plant.Step();
-    c.Sense(encoders, sensors, 1e-3f);
-    if (k % 10 == 0) c.EstimatePose();
-    if (!sent && k >= 300 && !c.taking_up()) {
-      int joint = -1;
-      EXPECT_EQ(c.SetJointTarget(target, &joint),
-                app::SetpointResult::kAccepted);
-      sent = true;
-    }
-    c.Drive(1e-3f, motors);
+    m.Step(target);
   }
-  EXPECT_TRUE(sent);
+  EXPECT_TRUE(m.sent() && m.accepted());
+  const ModulePlant& plant = m.plant;
+  const app::ModuleController& c = m.controller;
+  const core::ModuleGeometry<double>& g = plant.geometry_mm();
   Hold h;
   for (int i = 0; i < plant.cables(); ++i) {
     h.worst_length_mm =

@@ -11,11 +11,7 @@
 #include <cmath>
 #include <tuple>
 
-#include "cdra/app/module_controller.h"
-#include "cdra/generated/prototype_arm.h"
-#include "module_plant.h"
-#include "node_defaults.h"
-#include "plant_hal.h"
+#include "controlled_module.h"
 
 namespace cdra::sim {
 namespace {
@@ -52,40 +48,20 @@ TEST_P(HybridFastMove, ReachesAFarTargetWithoutTippingOver) {
     p.loop.position_kd = 0.1f;
     p.loop.tension_kp = 1.0f;
   }
-  PlantParams pp;
-  pp.platform = DefaultPlatform(move.module_index);
-  ModulePlant plant(generated::PrototypeArm<double>().module[move.module_index],
-                    pp);
-  PlantEncoders encoders(plant);
-  PlantTensionSensors sensors(plant);
-  PlantMotors motors(plant);
-  app::ModuleController c;
   app::SetpointGenerator::Limits limits;
   limits.max_joint_rate_rad_s = 50.0f;  // the cable speed limit binds
-  c.Configure(p, limits, encoders);
-  c.Engage(app::Mode::kJointAngles);
-  bool sent = false;
+  ControlledModule m(move.module_index, p, limits);
   double worst = 0.0;  // the largest joint error after the move's end
-  const int steps_per_ms = static_cast<int>(1000 / plant.step_us());
   for (int k = 0; k < 4000; ++k) {
-    for (int s = 0; s < steps_per_ms; ++s) plant.Step();
-    c.Sense(encoders, sensors, 1e-3f);
-    if (k % 10 == 0) c.EstimatePose();
-    if (!sent && k >= 300 && !c.taking_up()) {
-      int joint = -1;
-      ASSERT_EQ(c.SetJointTarget(target, &joint),
-                app::SetpointResult::kAccepted);
-      sent = true;
-    }
-    c.Drive(1e-3f, motors);
+    m.Step(target);
     if (k < 2000) continue;
-    const core::JointVector<double> q = plant.joints();
+    const core::JointVector<double> q = m.plant.joints();
     for (int i = 0; i < q.size(); ++i) {
       worst = std::max(worst, std::fabs(q(i) - target(i)));
     }
   }
-  ASSERT_TRUE(sent);
-  EXPECT_EQ(core::CountCables(c.position_cables()), p.dof());
+  ASSERT_TRUE(m.sent() && m.accepted());
+  EXPECT_EQ(core::CountCables(m.controller.position_cables()), p.dof());
   EXPECT_LT(worst, 0.5 * kPi / 180) << "the platform did not settle there";
 }
 
