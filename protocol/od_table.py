@@ -37,6 +37,13 @@ def _unit(var: ODVariable) -> str:
     return f"{factor:g} {unit}".strip() if factor != 1 else unit
 
 
+def _own_unit(var: ODVariable, subs: list[ODVariable]) -> str:
+    """' (unit)' after a record's entry when its entries do not share one unit."""
+    if len({_unit(v) for v in subs}) == 1 or not _unit(var):
+        return ""
+    return f" ({_unit(var)})"
+
+
 def _entries(obj: ODArray | ODRecord) -> list[ODVariable]:
     return [v for s, v in sorted(obj.subindices.items()) if s > 0]
 
@@ -51,10 +58,11 @@ def row(obj: ODVariable | ODArray | ODRecord) -> str:
             entries = f"1..{len(subs)}: {TYPE_NAMES[subs[0].data_type]}"
         else:
             kind = "RECORD"
-            entries = "; ".join(f"{v.subindex} {v.name}: {TYPE_NAMES[v.data_type]}" for v in subs)
+            entries = "; ".join(f"{v.subindex} {v.name}: {TYPE_NAMES[v.data_type]}{_own_unit(v, subs)}" for v in subs)
     access = "/".join(sorted({v.access_type for v in subs}))
     pdo = "yes" if any(v.pdo_mappable for v in subs) else ""
-    units = sorted({_unit(v) for v in subs} - {""})
+    # One unit for the object, or each entry's beside it (a record of several).
+    units = sorted({_unit(v) for v in subs} - {""}) if len({_unit(v) for v in subs}) == 1 else []
     storage = STORAGE[subs[0].storage_location if subs[0].storage_location else obj.storage_location]
     return (
         f"| 0x{obj.index:04X} | {obj.name} | {kind} | {entries} | {access} | {pdo} | {', '.join(units)} | {storage} |"
