@@ -105,6 +105,7 @@ class TrueTensions(threading.Thread):
     def __init__(self, sim: ArmSim) -> None:
         super().__init__(daemon=True)
         self.sim, self.low, self.high, self.samples = sim, np.inf, -np.inf, 0
+        self.since = np.inf  # virtual s: samples before it are not counted (set before start)
         self.kg = 0.0
         self.by_kg: dict[float, tuple[float, float]] = {}
         self.done = threading.Event()
@@ -113,7 +114,7 @@ class TrueTensions(threading.Thread):
         seen = -1.0
         while not self.done.is_set():
             docs = self.sim.state()
-            if docs[1]["time_s"] != seen:
+            if docs[1]["time_s"] != seen and docs[1]["time_s"] >= self.since:
                 seen = docs[1]["time_s"]
                 t = true_tensions(docs)
                 self.low, self.high, self.samples = min(self.low, t.min()), max(self.high, t.max()), self.samples + 1
@@ -162,7 +163,11 @@ def test_the_arm_carries_payloads_between_seeded_poses(arm_sim: ArmSim) -> None:
             for n in NODES:  # the coupled arm is under gravity (docs/control.md)
                 bus.node(n).set((0x2111, 0), 1)
             go(home, 0.0)
-            watch.start()  # from taut cables on: before the first enable they hang at 0 N
+            # From taut cables on: before the first enable they hang at 0 N. The state files lag the
+            # bus by up to a write period (0.1 s virtual), more on a loaded machine: counted from a
+            # pass written after the arrival.
+            watch.since = arm_sim.state_after(0.2)[1]["time_s"]
+            watch.start()
             for k, kg in enumerate(PAYLOADS):
                 # At home the arm stands upright: no weight has a lever, so the payload changes there.
                 go(home, kg)
