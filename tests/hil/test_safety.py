@@ -250,7 +250,7 @@ def test_a_move_cut_short_by_the_estop_says_so(clean: Host, sims: Sims) -> None:
         mover.join()
     assert failure, "the move did not stop at the e-stop"
     text = str(failure[0])
-    assert "quick stop during the move" in text and "EMCY 0xFF06" in text, text
+    assert "quick stop during the move: 0xFF06" in text, text
     STATS.add(f"{t.name}: a move cut short by the e-stop: {text}")
 
 

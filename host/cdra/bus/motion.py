@@ -76,6 +76,14 @@ def joint_limits(node: ModuleNode) -> tuple[list[float], list[float]]:
     return list(spec.lower[: spec.dof]), list(spec.upper[: spec.dof])
 
 
+def _cause(arm: ArmBus, node: ModuleNode, t: float) -> str:
+    """': 0x.... name' of the node's error code (0x603F, read: its EMCY may still be on its way),
+    then the EMCYs received since t."""
+    code = node.error_code()
+    own = f": 0x{code:04X} {protocol.settings().emcy_name(code)}" if code else ""
+    return own + _emcy_since(arm, node, t)
+
+
 def _emcy_since(arm: ArmBus, node: ModuleNode, t: float) -> str:
     """'; EMCY ...' for the EMCYs the node sent since t (monotonic), newest last; '' if none."""
     return "".join(f"; {e.describe()}" for e in arm.emcy.since(t, node.id)[-3:])
@@ -149,7 +157,7 @@ def move_node(
             if tele.state in (DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE):
                 raise RuntimeFault(f"{_label(node)}: {node.fault_text()} during the move")
             if tele.state == DriveState.QUICK_STOP_ACTIVE:  # it holds where it stopped: say why
-                raise RuntimeFault(f"{_label(node)}: quick stop during the move{_emcy_since(arm, node, started)}")
+                raise RuntimeFault(f"{_label(node)}: quick stop during the move{_cause(arm, node, started)}")
             error = max(abs(j - x) for j, x in zip(tele.joints, target, strict=False)) if tele.joints else math.inf
             if on_progress is not None:
                 on_progress(s, error)
