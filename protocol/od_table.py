@@ -37,11 +37,9 @@ def _unit(var: ODVariable) -> str:
     return f"{factor:g} {unit}".strip() if factor != 1 else unit
 
 
-def _own_unit(var: ODVariable, subs: list[ODVariable]) -> str:
+def _own_unit(var: ODVariable, shared: bool) -> str:
     """' (unit)' after a record's entry when its entries do not share one unit."""
-    if len({_unit(v) for v in subs}) == 1 or not _unit(var):
-        return ""
-    return f" ({_unit(var)})"
+    return "" if shared or not _unit(var) else f" ({_unit(var)})"
 
 
 def _entries(obj: ODArray | ODRecord) -> list[ODVariable]:
@@ -49,24 +47,23 @@ def _entries(obj: ODArray | ODRecord) -> list[ODVariable]:
 
 
 def row(obj: ODVariable | ODArray | ODRecord) -> str:
+    subs = [obj] if isinstance(obj, ODVariable) else _entries(obj)
+    units = {_unit(v) for v in subs}
+    shared = len(units) == 1  # one unit for the object, else each entry's beside it (a record)
     if isinstance(obj, ODVariable):
-        kind, entries, subs = "VAR", TYPE_NAMES[obj.data_type], [obj]
+        kind, entries = "VAR", TYPE_NAMES[obj.data_type]
     else:
-        subs = _entries(obj)
         if isinstance(obj, ODArray):
             kind = "ARRAY"
             entries = f"1..{len(subs)}: {TYPE_NAMES[subs[0].data_type]}"
         else:
             kind = "RECORD"
-            entries = "; ".join(f"{v.subindex} {v.name}: {TYPE_NAMES[v.data_type]}{_own_unit(v, subs)}" for v in subs)
+            entries = "; ".join(f"{v.subindex} {v.name}: {TYPE_NAMES[v.data_type]}{_own_unit(v, shared)}" for v in subs)
     access = "/".join(sorted({v.access_type for v in subs}))
     pdo = "yes" if any(v.pdo_mappable for v in subs) else ""
-    # One unit for the object, or each entry's beside it (a record of several).
-    units = sorted({_unit(v) for v in subs} - {""}) if len({_unit(v) for v in subs}) == 1 else []
+    unit = ", ".join(sorted(units - {""})) if shared else ""
     storage = STORAGE[subs[0].storage_location if subs[0].storage_location else obj.storage_location]
-    return (
-        f"| 0x{obj.index:04X} | {obj.name} | {kind} | {entries} | {access} | {pdo} | {', '.join(units)} | {storage} |"
-    )
+    return f"| 0x{obj.index:04X} | {obj.name} | {kind} | {entries} | {access} | {pdo} | {unit} | {storage} |"
 
 
 def table(od: canopen.ObjectDictionary) -> str:

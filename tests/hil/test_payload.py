@@ -48,10 +48,6 @@ BASES = {1.0: BASE, 2.0: BASE, 5.0: np.array([0.0, 0.1, 0.0, 0.3, 0.0, 0.1, 0.0]
 NEAR_5KG = 0.4  # rad: 5 kg goals are drawn within this of the base on every joint
 
 
-def joints7(posture: dict[str, list[float]]) -> np.ndarray:
-    return np.concatenate([np.asarray(posture[name], dtype=float) for name in NODES.values()])
-
-
 def posture_of(q: np.ndarray) -> dict[str, list[float]]:
     return {"shoulder": q[0:3].tolist(), "elbow": q[3:4].tolist(), "wrist": q[4:7].tolist()}
 
@@ -104,7 +100,7 @@ class TrueTensions(threading.Thread):
 
     def __init__(self, sim: ArmSim) -> None:
         super().__init__(daemon=True)
-        self.sim, self.low, self.high, self.samples = sim, np.inf, -np.inf, 0
+        self.sim, self.samples = sim, 0
         self.since = np.inf  # virtual s: samples before it are not counted (set before start)
         self.kg = 0.0
         self.by_kg: dict[float, tuple[float, float]] = {}
@@ -117,17 +113,25 @@ class TrueTensions(threading.Thread):
             if docs[1]["time_s"] != seen and docs[1]["time_s"] >= self.since:
                 seen = docs[1]["time_s"]
                 t = true_tensions(docs)
-                self.low, self.high, self.samples = min(self.low, t.min()), max(self.high, t.max()), self.samples + 1
+                self.samples += 1
                 low, high = self.by_kg.get(self.kg, (np.inf, -np.inf))
                 self.by_kg[self.kg] = (min(low, t.min()), max(high, t.max()))
             self.done.wait(0.03)
 
+    @property
+    def low(self) -> float:
+        return min((low for low, _ in self.by_kg.values()), default=np.inf)
 
-def reported_tensions(bus: cdra.bus.ArmBus) -> np.ndarray:
+    @property
+    def high(self) -> float:
+        return max((high for _, high in self.by_kg.values()), default=-np.inf)
+
+
+def reported_tensions(bus: cdra.bus.ArmBus, kin: cdra.Arm) -> np.ndarray:
     parts = []
     for n, name in NODES.items():
         tele = bus.node(n).telemetry()
-        parts.append(np.asarray(tele.tensions[: cdra.Arm.load().module(name).cables], dtype=float))
+        parts.append(np.asarray(tele.tensions[: kin.module(name).cables], dtype=float))
     return np.concatenate(parts)
 
 
@@ -155,7 +159,7 @@ def test_the_arm_carries_payloads_between_seeded_poses(arm_sim: ArmSim) -> None:
             )
 
         def sample(_fraction: float, _error_mm: float) -> None:
-            r = reported_tensions(bus)
+            r = reported_tensions(bus, kin)
             reported[0], reported[1] = min(reported[0], r.min()), max(reported[1], r.max())
 
         try:

@@ -74,20 +74,20 @@ void ModuleController::SetHomeCounts(const int32_t* counts) {
 void ModuleController::Sense(const hal::Encoders& encoders,
                              const hal::TensionSensors& sensors, float dt) {
   const int m = params_.cables();
+  core::CableVector<float> free(m);  // what the encoders count
   for (int i = 0; i < m; ++i) {
-    m_.length(i) = units_.LengthMm(encoders.Counts(i), home_counts_[i],
-                                   params_.geometry.home_length_mm[i]);
+    free(i) = units_.LengthMm(encoders.Counts(i), home_counts_[i],
+                              params_.geometry.home_length_mm[i]);
     m_.tension(i) = units_.SensorTension(i, sensors.Raw(i));
   }
   m_.tension = tension_filter_.Update(m_.tension, dt);
   // The rates are the drums' (free cable), what the loops damp: the stretch
   // rate would feed the tension's noise and transients back into them.
-  rates_.Update(m_.length, dt);
+  rates_.Update(free, dt);
   m_.rate = rates_.rate();
-  // The encoders count free cable; the position loop and the FK want the
-  // cables' lengths (cable_units.h).
+  // The position loop and the FK want the cables' lengths (cable_units.h).
   for (int i = 0; i < m; ++i) {
-    m_.length(i) = units_.StretchedMm(m_.length(i), m_.tension(i));
+    m_.length(i) = units_.StretchedMm(free(i), m_.tension(i));
   }
 }
 

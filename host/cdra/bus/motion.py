@@ -79,9 +79,8 @@ def joint_limits(node: ModuleNode) -> tuple[list[float], list[float]]:
 def _cause(arm: ArmBus, node: ModuleNode, t: float) -> str:
     """': 0x.... name' of the node's error code (0x603F, read: its EMCY may still be on its way),
     then the EMCYs received since t."""
-    code = node.error_code()
-    own = f": 0x{code:04X} {protocol.settings().emcy_name(code)}" if code else ""
-    return own + _emcy_since(arm, node, t)
+    own = node.error_text()
+    return (f": {own}" if own else "") + _emcy_since(arm, node, t)
 
 
 def _emcy_since(arm: ArmBus, node: ModuleNode, t: float) -> str:

@@ -302,9 +302,14 @@ class ModuleNode:
         """The code of the latched fault (0 if none)."""
         return self.get_raw(self.od["Error code"])
 
-    def fault_text(self) -> str:
+    def error_text(self) -> str:
+        """'0x.... name' of the latched error code (0x603F), '' if none."""
         code = self.error_code()
-        return f"fault 0x{code:04X} {protocol.settings().emcy_name(code)}" if code else "fault"
+        return f"0x{code:04X} {protocol.settings().emcy_name(code)}" if code else ""
+
+    def fault_text(self) -> str:
+        text = self.error_text()
+        return f"fault {text}" if text else "fault"
 
     def _controlword(self, value: int) -> None:
         self.set_raw(self.od["Controlword"], value)
