@@ -92,10 +92,15 @@ pytest: $(SETUP_STAMP) ## run the Python tests (bindings, CLI; PYTEST_DIRS)
 	if [ $$rc -eq 5 ]; then echo "pytest: no tests collected in $(PYTEST_DIRS)" >&2; fi; \
 	exit $$rc
 
+# The VM's SocketCAN run leaves out the scenarios about the plant and the control law (marked
+# `plant`; they run on udp_multicast): their bus traffic is the other tests', at ten times the wall
+# time under the VM's slowed clock. `make hil HIL_VM_MARKS=` runs every test on SocketCAN too.
+HIL_VM_MARKS ?= not plant
+
 hil: build ## HIL tests: the sims on udp_multicast here, then on SocketCAN vcan0 in the VM
 	CDRA_SIM=$(HIL_SIM) $(PYTHON) -m pytest -q tests/hil -k "not socketcan"
 	CDRA_SIM=$(HIL_SIM) RUN_VCAN_ENV="CDRA_SIM $${RUN_VCAN_ENV:-}" tests/vm/run-vcan --timeout 1500 -- \
-	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/hil -k socketcan
+	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/hil -k socketcan $(if $(HIL_VM_MARKS),-m "$(HIL_VM_MARKS)")
 
 # The C++ of the repository: every tracked header and source (.clang-format).
 CXX_SOURCES = git ls-files -z -- '*.h' '*.cc'

@@ -184,18 +184,20 @@ emcy:
     item: cable
     value: {type: real32, unit: mm}
     when: a cable was judged lost (0x20A0; its tension near zero while its drum wound it in
-      past its reference) and the remaining cables are tension-closed at the pose; the module
-      goes on in degraded mode without it (0x2208; value = how far it wound in past its
-      reference)
+      past its reference) and the remaining cables hold the module at the pose (tension-closed,
+      and carrying the known moment with every cable at the lower level 0x2070 sub 1 or above);
+      the module goes on in degraded mode without it (0x2208; value = how far it wound in past
+      its reference)
   - code: 0xFF11
     name: cable_lost_no_closure
     register: [generic, manufacturer]
     fault: false
     item: cable
     value: {type: real32, unit: mm}
-    when: a cable was judged lost (as cable_lost) and the remaining cables are not
-      tension-closed at the pose; the module quick-stops holding the remaining cables
-      (0x603F = this code)
+    when: a cable was judged lost (as cable_lost) and the remaining cables cannot hold the
+      module at the pose; the module quick-stops holding the remaining cables (0x603F = this
+      code), on position where they are not tension-closed, on their tension loops at the lower
+      level (limp but taut) where they are closed only at a wider spread of tensions
   - code: 0xFF12
     name: collision
     register: [generic, manufacturer]

@@ -114,6 +114,16 @@ def clean(host: Host) -> Host:
     return host
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers",
+        "plant: a scenario about the plant and the control law (tracking, payloads, gravity, homing, "
+        "the laws, the coupled arm, lost cables, collisions, the take-up), whose bus traffic is that "
+        "of the other tests: `make hil` runs it on udp_multicast and leaves it out of the VM's "
+        "SocketCAN run (`make hil HIL_VM_MARKS=` runs every test there)",
+    )
+
+
 def pytest_terminal_summary(terminalreporter: Any) -> None:
     if STATS.lines:
         terminalreporter.section("HIL measurements")

@@ -32,6 +32,8 @@ import cdra
 import cdra.bus
 from cdra.bus.motion import JOINT_MODE
 
+pytestmark = pytest.mark.plant
+
 # rad: every module off the vertical, so that every weight has a lever (phi well defined).
 POSE = {1: [0.0, 0.1, 0.0], 2: [0.5], 3: [0.0, 0.2, 0.0]}
 PAYLOADS = (0.0, 0.5)  # kg

@@ -11,11 +11,14 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import pytest
 from hil_support import NODES, Host, Sims
 
 import cdra
 import cdra.bus
 from cdra.statics import known_moments
+
+pytestmark = pytest.mark.plant
 
 KNOWN_MOMENT, STATUS = 0x2206, 0x2207
 APPLIED, HELD, PEER1_STALE = 8, 4, 1

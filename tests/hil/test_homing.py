@@ -29,6 +29,8 @@ from hil_support import STATS, CliResult, Transport, cdra_cli, one_error_line
 import cdra.bus
 from cdra import sim as cdra_sim
 
+pytestmark = pytest.mark.plant
+
 PORT = 43120  # not the session sims' 43113
 NODES = {1: "shoulder", 2: "elbow", 3: "wrist"}
 # Clamped: no tilt; twisted about sigma (and the elbow off its stop).

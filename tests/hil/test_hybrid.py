@@ -13,6 +13,8 @@ from hil_support import STATS, Host, Sims
 
 import cdra.bus
 
+pytestmark = pytest.mark.plant
+
 # node: (target joint angles, degrees of freedom)
 MOVES = {2: [0.4], 1: [0.2, 0.3, 0.1]}
 HYBRID, ALL_POSITION = 0, 1  # 0x2070 sub 2

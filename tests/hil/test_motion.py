@@ -39,30 +39,36 @@ def test_move_reaches_the_target(clean: Host, sims: Sims, node_id: int) -> None:
     assert out["state"] == "operation enabled"
     assert np.allclose(out["joints"], target, atol=0.01), out
 
-    # The module holds while a host (this session) keeps its heartbeat: compare with the plant,
-    # once the sim has rewritten its state file twice after the move ended.
+    # The module holds while a host (this session) keeps its heartbeat: compare with the plant.
+    # The move's own report is from the instant it came within the tolerance, still moving, so it
+    # is checked loosely; the module's pose and lengths read by SDO at rest (0.5 s later, between
+    # two state-file passes) are checked tightly.
     first = sims.truth(node_id)
-    truth = sims.truth_after(node_id, first["time_s"] + 0.15)
-    joints = np.array(out["joints"])
-    true = np.array(truth["joints_rad"])[: len(target)]
+    sims.truth_after(node_id, first["time_s"] + 0.5)
+    node = h.node(node_id)
     m = cdra.Arm.load().module(module)
     cables = m.cables
-    reported = np.array(out["lengths"][:cables])
+    at_rest = np.array([node.get(f"Joint angle.Joint angle {i + 1}") for i in range(len(target))])
+    reported = np.array([node.get(f"Cable length.Cable length {i + 1}") for i in range(cables)])
+    truth = sims.truth_after(node_id, sims.truth(node_id)["time_s"] + 0.01)
+    true = np.array(truth["joints_rad"])[: len(target)]
     ik = m.lengths(true)
     true_lengths = np.array(truth["lengths_mm"])
+    at_end = np.array(first["joints_rad"])[: len(target)]
     STATS.add(
-        f"{t.name}: move {module} to {target}: reported joints {joints.round(4).tolist()}, true "
-        f"{true.round(4).tolist()} (at t={truth['time_s']:.2f} s; at the end of the move "
-        f"{np.array(first['joints_rad'])[: len(target)].round(4).tolist()}); reported cable lengths - IK at "
-        f"the true pose: max {np.abs(reported - ik).max():.3f} mm; true lengths - IK: "
+        f"{t.name}: move {module} to {target}: at the end of the move reported joints "
+        f"{np.round(out['joints'], 4).tolist()}, true {at_end.round(4).tolist()}; "
+        f"at rest (t={truth['time_s']:.2f} s) reported {at_rest.round(4).tolist()}, true {true.round(4).tolist()}; "
+        f"reported cable lengths - IK at the true pose: max {np.abs(reported - ik).max():.3f} mm; true lengths - IK: "
         f"{np.abs(true_lengths - ik).max():.3f} mm; tensions {np.round(out['tensions'][:cables], 1).tolist()} N"
     )
-    # The firmware's pose comes from the encoders' cable lengths, which do not see the cables
-    # stretch under tension: about 0.01 rad here (the reported lengths are off by under 1 mm).
-    assert np.abs(joints - true).max() < 0.02
+    assert np.abs(np.array(out["joints"]) - true).max() < 0.02
     assert np.abs(true - np.array(target)).max() < 0.02
     assert np.abs(true_lengths - ik).max() < 0.05  # the plant is the nominal arm
-    assert np.abs(reported - ik).max() < 1.0  # what the encoders say (cable stretch aside)
+    # The encoders' lengths with the cables' stretch under tension (thesis 4.11, 0x2030 sub 6) are
+    # the true paths, to the 0.01 mm the object reports.
+    assert np.abs(reported - ik).max() < 0.05, (reported, ik)
+    assert np.abs(at_rest - true).max() < 0.002, (at_rest, true)
     assert all(x > 0 for x in out["tensions"][:cables])
 
 
@@ -98,6 +104,7 @@ def test_move_node_from_python(clean: Host, sims: Sims) -> None:
     STATS.add(f"{t.name}: move_node elbow to 0.5 rad: {result.joints[0]:.4f} rad in {result.time_s:.2f} s")
 
 
+@pytest.mark.plant
 def test_re_enabling_after_an_unpowered_spell_takes_the_slack_up(clean: Host, sims: Sims) -> None:
     """Disabled, the sim's drums turn freely and the cables go slack; enabled again, the firmware
     takes the slack up before position control (firmware/app take_up.h) instead of faulting."""

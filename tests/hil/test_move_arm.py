@@ -44,6 +44,7 @@ def _true_tool_position(arm: cdra.Arm, sims: Sims, after_s: float | None = None)
     return np.asarray(arm.tool_pose(truths))[:3, 3], truths
 
 
+@pytest.mark.plant
 def test_move_arm_to_a_reachable_pose(clean: Host, sims: Sims) -> None:
     h, t = clean, clean.transport
     _power_on(h, sims)
@@ -110,6 +111,7 @@ def test_a_refused_path_moves_nothing(clean: Host, sims: Sims, angles: list[floa
         assert np.allclose(after["joints_rad"], before[n]["joints_rad"], atol=1e-3)
 
 
+@pytest.mark.plant
 def test_tracking_error_with_and_without_the_joint_rates(clean: Host, sims: Sims) -> None:
     """The same path twice from the home pose, with and without the joint rates (RPDO4): both
     arrive, and the tracking errors are measured and reported (docs/motion.md, Measured: with

@@ -32,6 +32,8 @@ from cdra import arm_path, statics
 from cdra import sim as cdra_sim
 from cdra.bus.errors import ParameterError
 
+pytestmark = pytest.mark.plant
+
 # The true tool tip's bound at rest (mm). Before the controllers corrected their cable lengths for
 # the stretch under load (0x2030 sub 6, docs/control.md), the tip was 2.4-2.9 mm off at 2 kg.
 TIP_MM = 2.5

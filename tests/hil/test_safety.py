@@ -3,7 +3,8 @@
 - a lost cable (cdra-sim --cut-cable, --cut-at): the shoulder (6 cables, n = 3) is still
   tension-closed at home without cable 1 and holds on the other five, degraded (EMCY 0xFF10,
   0x2208); the elbow (2 cables, its minimum) is not, and quick-stops holding the other (EMCY
-  0xFF11), drives on;
+  0xFF11), drives on; the wrist is closed without it at a spread its loops cannot hold, and
+  quick-stops limp but taut (EMCY 0xFF11);
 - a collision (cdra-sim --bump-at, --bump-nm, --bump-ms): the external moment estimated from the
   measured tensions, D_expected - A t (thesis 4.1), is reported (0x2209, EMCY 0xFF12) near the
   moment applied, and the module quick-stops or yields (0x20A1 sub 2);
@@ -22,6 +23,7 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
+import pytest
 from hil_support import STATS, Host, Sims
 
 import cdra.bus
@@ -79,6 +81,7 @@ def restore(h: Host, sims: Sims, node: int) -> None:
     h.dirty.discard(node)
 
 
+@pytest.mark.plant
 def test_the_shoulder_holds_on_five_cables_when_one_is_cut(clean: Host, sims: Sims) -> None:
     h, t = clean, clean.transport
     start_with(h, sims, SHOULDER, ["--cut-cable", "1", "--cut-at", repr(EVENT_AT_S)])
@@ -109,6 +112,7 @@ def test_the_shoulder_holds_on_five_cables_when_one_is_cut(clean: Host, sims: Si
         restore(h, sims, SHOULDER)
 
 
+@pytest.mark.plant
 def test_the_elbow_quick_stops_holding_its_other_cable(clean: Host, sims: Sims) -> None:
     h, t = clean, clean.transport
     start_with(h, sims, ELBOW, ["--cut-cable", "1", "--cut-at", repr(EVENT_AT_S)])
@@ -132,6 +136,40 @@ def test_the_elbow_quick_stops_holding_its_other_cable(clean: Host, sims: Sims) 
         restore(h, sims, ELBOW)
 
 
+@pytest.mark.plant
+def test_the_wrist_without_a_cable_goes_limp_but_taut(clean: Host, sims: Sims) -> None:
+    """Closed at home without cable 1 only at a 27 : 1 spread the loops cannot hold: quick stop,
+    the remaining cables on their tension loops at the lower level (0x2070 sub 1); the wrist
+    swings to its stop and rests there taut, drives on, no fault (docs/safety.md)."""
+    h, t = clean, clean.transport
+    start_with(h, sims, WRIST, ["--cut-cable", "1", "--cut-at", repr(EVENT_AT_S)])
+    try:
+        node = h.node(WRIST)
+        since = time.monotonic()
+        before = enable_before_event(h, sims, WRIST)
+        emcy = h.arm.emcy.wait(WRIST, CABLE_LOST_NO_CLOSURE, t.wall(EVENT_AT_S) + 2.0, since)
+        assert emcy is not None, "no EMCY 0xFF11 (cable lost, not holdable)"
+        assert emcy.item == 1, emcy
+        assert node._wait_state({DriveState.QUICK_STOP_ACTIVE}, t.state_timeout) == DriveState.QUICK_STOP_ACTIVE
+        rest = sims.truth_after(WRIST, EVENT_AT_S + 2.0)
+        assert node.drive_state() == DriveState.QUICK_STOP_ACTIVE, node.fault_text()
+        assert node.error_code() == CABLE_LOST_NO_CLOSURE
+        assert node.get_raw((0x2208, 0)) == 1
+        faults = [e for e in h.arm.emcy.since(since, WRIST) if 0 < e.code < 0xFF00]
+        assert not faults, faults
+        level = node.get((0x2070, 1))
+        remaining = rest["tensions_n"][1:6]
+        assert all(abs(x - level) < 5.0 for x in remaining), (remaining, level)
+        assert rest["torques_nm"][0] == 0.0, "the lost cable is unpowered"
+        STATS.add(
+            f"{t.name}: wrist cable 1 cut: EMCY 0xFF11, quick stop, limp: rests "
+            f"{turned(before, rest):.2f} rad from home (theta {rest['joints_rad'][1]:.2f} rad), remaining "
+            f"tensions {min(remaining):.1f}-{max(remaining):.1f} N (level {level:.1f})"
+        )
+    finally:
+        restore(h, sims, WRIST)
+
+
 def bump(h: Host, sims: Sims, nm: float, ms: float, reaction: int) -> tuple[dict, object]:
     """The shoulder bumped by `nm` N m about x for `ms` at EVENT_AT_S, with 0x20A1 sub 2 = reaction."""
     t = h.transport
@@ -148,6 +186,7 @@ def bump(h: Host, sims: Sims, nm: float, ms: float, reaction: int) -> tuple[dict
     return before, emcy
 
 
+@pytest.mark.plant
 def test_a_collision_quick_stops_the_shoulder_and_reports_the_moment(clean: Host, sims: Sims) -> None:
     h, t = clean, clean.transport
     try:
@@ -172,6 +211,7 @@ def test_a_collision_quick_stops_the_shoulder_and_reports_the_moment(clean: Host
         restore(h, sims, SHOULDER)
 
 
+@pytest.mark.plant
 def test_a_collision_with_yield_lets_the_shoulder_give_way(clean: Host, sims: Sims) -> None:
     h, t = clean, clean.transport
     try:

@@ -17,6 +17,8 @@ from hil_support import STATS, Host, Sims
 import cdra
 import cdra.bus
 
+pytestmark = pytest.mark.plant
+
 NODES = {1: "shoulder", 2: "elbow", 3: "wrist"}
 TARGETS = 3  # per module
 SETTLED_RAD = math.radians(0.5)

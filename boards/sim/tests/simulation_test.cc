@@ -555,5 +555,41 @@ TEST(SafetyTest, ACollisionWithYieldLetsThePlatformGiveWay) {
               Turned(before, plant.rotation()));
 }
 
+// The wrist at home without cable 1 is tension-closed, but only with a
+// 27 : 1 spread, which the loops cannot hold (lost_cable.h): EMCY 0xFF11,
+// and a quick stop in which the remaining cables hold the lower level on
+// their tension loops. It swings to its stop (theta = 90 degrees) and
+// rests there taut, the drives on: no fault.
+TEST(SafetyTest, TheWristWithoutACableGoesLimpButTaut) {
+  FakeStorage storage(kStorageBytes);
+  Bench b(core::kWrist, &storage);
+  b.sim().Start();
+  b.Nmt(0x01);
+  Enable(&b);
+  b.Run(1.0);
+  b.Take();
+  const ModulePlant& plant = b.sim().plant();
+  const Eigen::Matrix3d before = plant.rotation();
+  b.sim().CutAt(b.sim().now_us() + 1000, 0);
+  b.Run(2.0);
+  const auto emcys = Emcys(b.Take(), b.node());
+  EXPECT_TRUE(Sent(emcys, 0xFF11, 1));
+  for (const auto& e : emcys) {
+    EXPECT_GE(e.first, 0xFF00u) << "a fault: EMCY " << std::hex << e.first;
+  }
+  EXPECT_EQ(b.Upload(kStatusword, 0) & 0x6F, 0x07u) << "quick stop active";
+  EXPECT_EQ(b.Upload(0x603F, 0), 0xFF11u);
+  EXPECT_EQ(b.Upload(0x2208, 0), 1u);
+  const double level =
+      b.sim().app().controller().parameters().distribution.lower_level_n;
+  for (int i = 1; i < plant.cables(); ++i) {
+    EXPECT_NEAR(plant.tension(i), level, 5.0) << "cable " << i + 1;
+  }
+  EXPECT_EQ(plant.torque(0), 0.0) << "the lost cable is unpowered";
+  std::printf("wrist without cable 1: rests %.3f rad from home, theta %.3f\n",
+              Turned(before, plant.rotation()), plant.joints()(1));
+  EXPECT_GT(plant.joints()(1), 1.4) << "on its stop";
+}
+
 }  // namespace
 }  // namespace cdra::sim

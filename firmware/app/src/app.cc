@@ -459,10 +459,13 @@ void App::ControlStep(uint64_t now_us, uint32_t period_us) {
                               taut && in.position_control && lost == 0, dt);
     in.lost = static_cast<core::CableMask>(lost | fresh);
     in.winding = lost_detector_.winding();
-    in.closed = lost == 0 || lost_closed_;
+    in.closed = lost == 0 || lost_holding_;
     present = safety_.Check(in, dt);
     if (fresh != 0 && present == 0) LoseCables(fresh);
-    CheckCollision(taut && in.pose_known && m.pose_known, dt);
+    // Limp, the module rests where its cables pull it (a joint stop's
+    // moment is expected there).
+    CheckCollision(taut && in.pose_known && m.pose_known && !controller_.limp(),
+                   dt);
     WriteCableTelemetry(m, &values());
     StepHoming(dt);
   } else if (in.heartbeat_fault) {
@@ -508,7 +511,7 @@ void App::Engage() {
   }
   // A fresh enable forgets the lost cables (module_controller.h).
   if (controller_.lost_cables() == 0) {
-    lost_closed_ = true;
+    lost_holding_ = true;
     node_.ClearError(kEmcyCableLost);
     node_.ClearError(kEmcyCableLostNoClosure);
   }
@@ -527,18 +530,28 @@ void App::ApplyEStop(bool pressed) {
   if (pressed) drive_.RequestQuickStop(kEmcyEstop);
 }
 
+// Degraded mode where the remaining cables hold the module, else a quick
+// stop with the remaining cables held (lost_cable.h): on position where
+// they are not closed (the load may be their antagonist), yielding where
+// they are closed only at a spread the loops cannot hold (following the
+// pose they pull it to keeps every one of them taut).
 void App::LoseCables(core::CableMask fresh) {
   controller_.LoseCables(fresh);
-  lost_closed_ = controller_.RemainingClosed();
-  const uint16_t code = lost_closed_ ? kEmcyCableLost : kEmcyCableLostNoClosure;
+  const RemainingCables remaining = controller_.Remaining();
+  lost_holding_ = remaining == RemainingCables::kHolding;
+  const uint16_t code =
+      lost_holding_ ? kEmcyCableLost : kEmcyCableLostNoClosure;
   const uint8_t bits =
-      lost_closed_ ? kEmcyCableLostRegister : kEmcyCableLostNoClosureRegister;
+      lost_holding_ ? kEmcyCableLostRegister : kEmcyCableLostNoClosureRegister;
   for (int i = 0; i < kMaxCables; ++i) {
     if (!((fresh >> i) & 1u)) continue;
     node_.RaiseError(code, bits, static_cast<uint8_t>(i + 1),
                      FloatBits(lost_detector_.travel_mm(i)));
   }
-  if (!lost_closed_) drive_.RequestQuickStop(code);
+  if (!lost_holding_ && drive_.RequestQuickStop(code) &&
+      remaining == RemainingCables::kClosedOnly) {
+    controller_.HoldLimp();
+  }
   WriteSafetyTelemetry(controller_.lost_cables(), collision_.estimate(),
                        &values());
 }

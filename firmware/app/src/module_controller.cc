@@ -121,6 +121,7 @@ void ModuleController::Engage(Mode mode) {
   mode_ = mode;
   hold_ = false;
   yielding_ = false;
+  limp_ = false;
   lost_ = 0;
   setpoint_.set_lost(0);
   has_pending_joints_ = false;
@@ -175,13 +176,19 @@ void ModuleController::Hold() {
 }
 
 void ModuleController::Resume(Mode mode) {
-  if (!hold_ || mode != mode_ || mode == Mode::kCableTensions ||
+  if (!hold_ || limp_ || mode != mode_ || mode == Mode::kCableTensions ||
       take_up_.active()) {
     Engage(mode);
     return;
   }
   hold_ = false;
   yielding_ = false;
+}
+
+void ModuleController::HoldLimp() {
+  Hold();
+  limp_ = true;
+  loop_.Reset();
 }
 
 SetpointResult ModuleController::SetJointTarget(
@@ -311,7 +318,12 @@ void ModuleController::Drive(float dt, hal::Motors& motors) {
   } else {
     hybrid_now_ = false;
     following_.setZero();
-    out_ = loop_.Tension(m_.tension, m_.rate, tension_target_, dt);
+    out_ = loop_.Tension(
+        m_.tension, m_.rate,
+        limp_ ? core::CableVector<float>::Constant(
+                    params_.cables(), params_.distribution.lower_level_n)
+              : tension_target_,
+        dt);
   }
   for (int i = 0; i < out_.tension.size(); ++i) {
     if ((lost_ >> i) & 1u) out_.tension(i) = 0.0f;  // unpowered
@@ -353,13 +365,18 @@ void ModuleController::LoseCables(core::CableMask lost) {
   EstimatePose();  // the pose of the remaining cables, at once
 }
 
-bool ModuleController::RemainingClosed() const {
-  if (m_.fk_ran && m_.pose_known) {
-    return core::IsTensionClosed(measured_structure_);
+RemainingCables ModuleController::Remaining() const {
+  core::StructureMatrix<float> A = measured_structure_;
+  if (!(m_.fk_ran && m_.pose_known)) {
+    A = structure_;
+    DropCables(lost_, &A);
   }
-  core::StructureMatrix<float> A = structure_;
-  DropCables(lost_, &A);
-  return core::IsTensionClosed(A);
+  if (!core::IsTensionClosed(A)) return RemainingCables::kOpen;
+  const core::TensionSolution<float> at_level = core::MinimumNormTensions(
+      A, known_, params_.distribution.lower_level_n, loop_.max_tension());
+  return at_level.status == core::TensionStatus::kOptimal
+             ? RemainingCables::kHolding
+             : RemainingCables::kClosedOnly;
 }
 
 void ModuleController::Neutralise(core::CableVector<float>* length,

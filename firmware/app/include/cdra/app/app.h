@@ -132,8 +132,8 @@ class App : public canopen::NodeListener {
   // The e-stop input (docs/safety.md): a quick stop with the cables held,
   // EMCY 0xFF06 while pressed, no enable until released.
   void ApplyEStop(bool pressed);
-  // Cables newly judged lost: degraded mode on the rest if they are
-  // tension-closed, else a quick stop (lost_cable.h).
+  // Cables newly judged lost: degraded mode on the rest if they hold the
+  // module, else a quick stop (lost_cable.h).
   void LoseCables(core::CableMask fresh);
   // The collision check of one control step (collision.h).
   void CheckCollision(bool armed, float dt);
@@ -157,7 +157,7 @@ class App : public canopen::NodeListener {
   bool homing_gains_ = false;      // the controller runs with 0x2093
   SafetyMonitor safety_;
   LostCableDetector lost_detector_;
-  bool lost_closed_ = true;  // the remaining cables are tension-closed
+  bool lost_holding_ = true;  // the remaining cables hold (lost_cable.h)
   CollisionMonitor collision_;
   bool estop_ = false;  // the e-stop input as last seen
   ParamError param_error_ = ParamError::kModule;

@@ -28,6 +28,19 @@
 // cables' projector does, and tension closure (§4.3.3, precheck 1) ignores
 // a zero column. So the controller keeps its m-cable vectors and drops the
 // lost columns wherever it forms A.
+//
+// Holding without it. Tension closure (§4.3.3) says some positive tensions
+// balance any moment; it does not say the loops can hold the pose. The
+// position loops hold by moving each cable's tension both ways about the
+// optimum, and a cable at T_min can only pull harder: the wrist at home
+// without cable 1 is closed, but only with a 27 : 1 spread (135 N on two
+// cables, 5 N = T_min on three), and against the two taut cables'
+// tension-dependent stiffness (the term 4.11 neglects; some -7800 N mm/rad
+// here) the three at T_min give no restoring pull: it drifts into its
+// limits. So the remaining cables hold the module when they are closed and
+// carry the known moment with every cable at the lower level (0x2070
+// sub 1) or above, within T_max: each cable then has the margin down to
+// T_min both ways (19.5 N by default: 1 mm at the default 20 N/mm).
 #ifndef CDRA_APP_LOST_CABLE_H_
 #define CDRA_APP_LOST_CABLE_H_
 
@@ -37,6 +50,13 @@
 #include "cdra/core/types.h"
 
 namespace cdra::app {
+
+// What the remaining cables can do at a pose.
+enum class RemainingCables {
+  kHolding,     // closed, and the optimum at the lower level is feasible
+  kClosedOnly,  // closed, but only with cables at a spread below it
+  kOpen,        // not tension-closed
+};
 
 class LostCableDetector {
  public:

@@ -27,6 +27,7 @@
 
 #include "cdra/app/cable_loop.h"
 #include "cdra/app/cable_units.h"
+#include "cdra/app/lost_cable.h"
 #include "cdra/app/low_pass.h"
 #include "cdra/app/parameters.h"
 #include "cdra/app/rate_estimator.h"
@@ -139,7 +140,7 @@ class ModuleController {
   // l - l_ref of every cable (position control), else zeros.
   const core::CableVector<float>& following() const { return following_; }
   bool position_control() const {
-    return mode_ != Mode::kCableTensions || hold_;
+    return (mode_ != Mode::kCableTensions || hold_) && !limp_;
   }
   // The feed-forward of the last position step (N): the optimal tensions,
   // when distribution_feasible().
@@ -172,9 +173,9 @@ class ModuleController {
   // enable) forgets them.
   void LoseCables(core::CableMask lost);
   core::CableMask lost_cables() const { return lost_; }
-  // Whether the remaining cables are tension-closed (§4.3.3) at the
-  // measured pose (the reference's while no pose is known).
-  bool RemainingClosed() const;
+  // What the remaining cables can do at the measured pose (the reference's
+  // while no pose is known), lost_cable.h.
+  RemainingCables Remaining() const;
   // A at the measured pose, the lost cables' columns zero (collision.h).
   const core::StructureMatrix<float>& measured_structure() const {
     return measured_structure_;
@@ -183,6 +184,12 @@ class ModuleController {
   // pose (a collision's yield, collision.h) instead of staying; Resume and
   // Engage end it.
   void set_yielding(bool yielding) { yielding_ = yielding; }
+  // In a hold, every remaining cable on its tension loop at the lower level
+  // instead of on position: the module goes limp but taut (a lost cable
+  // whose remaining cables cannot hold the pose, lost_cable.h). Resume and
+  // Engage end it.
+  void HoldLimp();
+  bool limp() const { return limp_; }
   bool yielding() const { return yielding_; }
 
  private:
@@ -251,6 +258,7 @@ class ModuleController {
   CableLoopOutput out_;
   core::CableMask lost_ = 0;
   bool yielding_ = false;
+  bool limp_ = false;
 };
 
 }  // namespace cdra::app

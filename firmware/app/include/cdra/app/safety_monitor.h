@@ -17,8 +17,8 @@
 //   without load (`winding` : low tension, shorter than its reference) is
 //   no following error and its lengths no FK residual while the tension
 //   persistence decides whether it is lost or a tension_low fault; and a
-//   module whose remaining cables are not tension-closed (`closed` false,
-//   quick-stopped) cannot hold its pose, so its following error and FK
+//   module whose remaining cables cannot hold it (`closed` false, quick-
+//   stopped, lost_cable.h) holds no pose, so its following error and FK
 //   residual are not judged.
 // - FK residual (fk_result.h): the redundant cables disagree with every
 //   rigid pose by more than 0x2060 sub 4, or no pose fits at all; judged
@@ -72,7 +72,7 @@ struct SafetyInputs {
   uint32_t missed_periods = 0;
   core::CableMask lost = 0;     // not checked at all
   core::CableMask winding = 0;  // no following error, no FK residual
-  bool closed = true;           // the remaining cables are tension-closed
+  bool closed = true;           // the remaining cables hold (lost_cable.h)
 };
 
 // What an EMCY carries besides its code (errors.yaml emcy_frame): the cable
