@@ -2,8 +2,8 @@
 // run one module without the rest of the application: a freshly booted
 // node's parameters (the EDS defaults, the module and geometry its node id
 // selects), the plant of the true (here nominal) geometry, and the control
-// step the application runs at 1 kHz (sense, the pose at 100 Hz, drive)
-// over the plant steps of each millisecond.
+// step the application runs at 1 kHz (sense, the pose and the stiffness at
+// 100 Hz, drive) over the plant steps of each millisecond.
 #ifndef CDRA_BOARDS_SIM_TESTS_CONTROLLED_MODULE_H_
 #define CDRA_BOARDS_SIM_TESTS_CONTROLLED_MODULE_H_
 
@@ -53,7 +53,10 @@ class ControlledModule {
     const int steps_per_ms = static_cast<int>(1000 / plant.step_us());
     for (int s = 0; s < steps_per_ms; ++s) plant.Step();
     controller.Sense(encoders, sensors, 1e-3f);
-    if (ms_ % 10 == 0) controller.EstimatePose();
+    if (ms_ % 10 == 0) {  // the application's housekeeping
+      controller.EstimatePose();
+      controller.UpdateStiffness();
+    }
     if (!sent_ && ms_ >= kSendAfterMs && !controller.taking_up()) {
       int joint = -1;
       accepted_ = controller.SetJointTarget(target, &joint) ==

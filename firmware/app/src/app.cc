@@ -482,6 +482,7 @@ void App::ControlStep(uint64_t now_us, uint32_t period_us) {
 void App::Housekeeping(uint64_t /*now_us*/, uint32_t /*period_us*/) {
   if (!controller_.configured()) return;
   controller_.EstimatePose();
+  controller_.UpdateStiffness();
   WritePoseTelemetry(controller_.measurement(), &values());
   WriteDistributionTelemetry(controller_, &values());
   WriteSafetyTelemetry(controller_.lost_cables(), collision_.estimate(),

@@ -8,6 +8,7 @@
 #include "cdra/core/cable_kinematics.h"
 #include "cdra/core/module_fk.h"
 #include "cdra/core/module_joints.h"
+#include "cdra/core/stiff_tensions.h"
 #include "cdra/core/tension_closure.h"
 
 namespace cdra::app {
@@ -32,6 +33,9 @@ void ModuleController::Configure(const Parameters& p,
   if (known_.size() != p.dof())
     known_ = core::WrenchVector<float>::Zero(p.dof());
   feedforward_ = core::CableVector<float>::Zero(m);
+  structure_lengths_ = core::CableVector<float>::Zero(0);
+  level_ = p.distribution.lower_level_n;
+  stiffness_ = 0.0f;
   m_ = ModuleMeasurement{};
   m_.length = HomeLengths(p);
   m_.rate = core::CableVector<float>::Zero(m);
@@ -221,13 +225,30 @@ bool ModuleController::SetLengthTarget(const core::CableVector<float>& l) {
   return setpoint_.SetLengthTarget(l);
 }
 
+void ModuleController::UpdateStiffness() {
+  const float c0 = params_.distribution.lower_level_n;
+  const float k_prime = params_.actuation.cable_stiffness_n;
+  level_ = c0;
+  stiffness_ = 0.0f;
+  if (!position_control() || !(k_prime > 0.0f) ||
+      structure_lengths_.size() != params_.cables()) {
+    return;
+  }
+  const core::StiffTensions<float> s = core::TensionsForStiffness(
+      structure_, wrench_, structure_lengths_, k_prime, c0, loop_.max_tension(),
+      params_.distribution.stiffness_target);
+  if (s.solution.status != core::TensionStatus::kOptimal) return;
+  level_ = s.level;
+  stiffness_ = s.stiffness;
+}
+
 void ModuleController::SetTensionTarget(const core::CableVector<float>& t) {
   if (t.size() == tension_target_.size()) tension_target_ = t;
 }
 
 void ModuleController::UpdateFeedforward() {
   const int m = params_.cables();
-  const float level = params_.distribution.lower_level_n;
+  const float level = level_;
   const bool was_feasible = feasible_;
   feasible_ = false;
   carrying_ = false;
@@ -246,7 +267,9 @@ void ModuleController::UpdateFeedforward() {
     wrench_ = core::WrenchVector<float>::Zero(params_.dof());
     return;
   }
-  structure_ = core::Structure(geometry_, core::ComputeCables(geometry_, R));
+  const core::CableState<float> cables = core::ComputeCables(geometry_, R);
+  structure_ = core::Structure(geometry_, cables);
+  structure_lengths_ = cables.length;
   DropCables(lost_, &structure_);
   const core::StructureMatrix<float>& A = structure_;
   null_projector_ = NullProjector(A);
@@ -258,6 +281,13 @@ void ModuleController::UpdateFeedforward() {
       hybrid_now_ ? (known_ + A * loop_.IntegralTensions(m)).eval() : known_;
   core::TensionSolution<float> optimum = core::MinimumNormTensions(
       A, wrench_, level, loop_.max_tension(), active_set_);
+  // A stiffness target's level is that of the last 10 ms: where the
+  // reference has moved on past it, the module's own lower level.
+  const float c0 = params_.distribution.lower_level_n;
+  if (optimum.status != core::TensionStatus::kOptimal && level > c0) {
+    optimum = core::MinimumNormTensions(A, wrench_, c0, loop_.max_tension(),
+                                        active_set_);
+  }
   // Without a cable the remaining ones may need a wider spread than the
   // lower level leaves (the wrist at home: 27 to 1): down to T_min then
   // (lost_cable.h).

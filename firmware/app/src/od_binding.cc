@@ -62,7 +62,7 @@ Parameters ReadParameters(const od::Storage& v) {
               l.fk_residual_limit};
   const od::TensionDistribution& d = v.tension_distribution;
   p.distribution = {d.lower_tension_level,
-                    static_cast<ControlLaw>(d.control_law)};
+                    static_cast<ControlLaw>(d.control_law), d.stiffness_target};
   const od::ControlTiming& t = v.control_timing;
   p.timing = {t.overrun_limit, t.overrun_drain_interval};
   const od::SignalFilters& f = v.signal_filters;
@@ -155,6 +155,8 @@ void WritePoseTelemetry(const ModuleMeasurement& m, od::Storage* v) {
 void WriteDistributionTelemetry(const ModuleController& c, od::Storage* v) {
   v->position_cables = c.position_cables();
   v->position_conditioning = c.conditioning();
+  v->module_stiffness = c.stiffness();
+  v->stiffness_tension_level = c.stiffness_level();
 }
 
 void WriteSafetyTelemetry(core::CableMask lost,

@@ -81,9 +81,9 @@ ParamError CheckDistribution(const DistributionParams& d, float min_tension,
                              float max_tension) {
   const bool law =
       d.law == ControlLaw::kHybrid || d.law == ControlLaw::kPosition;
-  const bool ok = law && Finite(d.lower_level_n) &&
-                  d.lower_level_n >= min_tension &&
-                  d.lower_level_n < max_tension;
+  const bool ok =
+      law && Finite(d.lower_level_n) && d.lower_level_n >= min_tension &&
+      d.lower_level_n < max_tension && NonNegative(d.stiffness_target);
   return ok ? ParamError::kOk : ParamError::kDistribution;
 }
 

@@ -26,6 +26,7 @@
 #include "cdra/core/position_cables.h"
 #include "cdra/core/rotation.h"
 #include "cdra/core/scalar.h"
+#include "cdra/core/stiff_tensions.h"
 #include "cdra/core/stiffness.h"
 #include "cdra/core/tension_closure.h"
 #include "cdra/core/tension_distribution.h"
@@ -414,6 +415,31 @@ void OptimalTensionScenario(Outputs<T>& out) {
   }
 }
 
+// A stiffness target (stiff_tensions.h) on the posed shoulder under a load,
+// with a soft cable (k' = 500 N, where the tensions count): the target is
+// the stiffness the optimum has at a 40 N level; the level found, whether
+// it was met, the stiffness and the tensions.
+template <typename T>
+void StiffTensionScenario(Outputs<T>& out) {
+  const ArmGeometry<T> arm = generated::PrototypeArm<T>();
+  const ModuleGeometry<T>& g = arm.module[core::kShoulder];
+  const auto s = core::ComputeCables(
+      g, core::ModuleRotation(g, PosedJoints(arm, core::kShoulder)));
+  const core::StructureMatrix<T> A = core::Structure(g, s);
+  const core::WrenchVector<T> d = Vec3<T>(T(300), T(-200), T(100));
+  const T k_prime(500);
+  const core::TensionSolution<T> at_40 =
+      core::MinimumNormTensions(A, d, T(40), T(200));
+  const T target = core::MinimumStiffness(
+      core::Stiffness(A, s.length, k_prime, at_40.tensions));
+  const core::StiffTensions<T> r = core::TensionsForStiffness(
+      A, d, s.length, k_prime, T(24.5), T(200), target);
+  out.Put(T(r.target_met ? 1 : 0));
+  out.Put(r.level);
+  out.Put(r.stiffness);
+  out.PutAll(r.solution.tensions);
+}
+
 // The known moments of gravity and a 2 kg payload (gravity.h) at a bent
 // pose, and the potential energy there.
 template <typename T>
@@ -457,6 +483,8 @@ inline constexpr Scenario<T> kScenarios[] = {
      1e-2f, 1e-4f},
     {"known moments of gravity and payload", &KnownMomentScenario<T>, 1e-2f,
      1e-4f},
+    // One bisection step is 0.043 N: float may stop one step off.
+    {"tensions for a stiffness target", &StiffTensionScenario<T>, 0.1f, 1e-3f},
 };
 
 template <typename T>

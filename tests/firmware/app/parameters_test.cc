@@ -115,6 +115,17 @@ TEST(Parameters, ValidateNamesTheFirstBadGroup) {
        ParamError::kLimits},
       {"no residual limit", [](Parameters* p) { p->limits.fk_residual_mm = 0; },
        ParamError::kLimits},
+      {"level below T_min",
+       [](Parameters* p) {
+         p->distribution.lower_level_n = p->limits.min_tension_n - 1.0f;
+       },
+       ParamError::kDistribution},
+      {"negative stiffness target",
+       [](Parameters* p) { p->distribution.stiffness_target = -1.0f; },
+       ParamError::kDistribution},
+      {"NaN stiffness target",
+       [](Parameters* p) { p->distribution.stiffness_target = NAN; },
+       ParamError::kDistribution},
       {"overrun never drains",
        [](Parameters* p) { p->timing.overrun_drain_steps = 0; },
        ParamError::kTiming},

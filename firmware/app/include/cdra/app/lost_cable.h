@@ -35,7 +35,8 @@
 // optimum, and a cable at T_min can only pull harder: the wrist at home
 // without cable 1 is closed, but only with a 27 : 1 spread (135 N on two
 // cables, 5 N = T_min on three), and against the two taut cables'
-// tension-dependent stiffness (the term 4.11 neglects; some -7800 N mm/rad
+// geometric stiffness (the change of their moment with the pose at constant
+// tension, which the elastic K of 4.12 leaves out: some -7800 N mm/rad
 // here) the three at T_min give no restoring pull: it drifts into its
 // limits. So the remaining cables hold the module when they are closed and
 // carry the known moment with every cable at the lower level (0x2070

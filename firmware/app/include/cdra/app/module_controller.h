@@ -162,6 +162,14 @@ class ModuleController {
   // The conditioning of N_force for the hybrid law's choice, 0 to 1
   // (position_cables.h); 0 when the last step was not hybrid.
   float conditioning() const { return hybrid_now_ ? conditioning_ : 0.0f; }
+  // The stiffness of §4.4 at the optimum (stiff_tensions.h): the level the
+  // optimum takes (0x2070 sub 1, raised for a stiffness target, sub 3) and
+  // K's smallest eigenvalue there (N mm/rad), from the reference pose's A
+  // and the last wrench. At 100 Hz, beside EstimatePose; 0 with rigid
+  // cables (k' = 0: no stiffness model) or outside a position mode.
+  void UpdateStiffness();
+  float stiffness() const { return stiffness_; }
+  float stiffness_level() const { return stiffness_ > 0.0f ? level_ : 0.0f; }
   bool target_reached() const;
   bool limited() const;
 
@@ -241,7 +249,10 @@ class ModuleController {
   core::CableVector<float> following_;
   core::CableVector<float> feedforward_;
   CableProjector null_projector_;
-  core::StructureMatrix<float> structure_;  // A at the reference pose
+  core::StructureMatrix<float> structure_;      // A at the reference pose
+  core::CableVector<float> structure_lengths_;  // the lengths there (mm)
+  float level_ = 0.0f;      // the optimum's lower level (UpdateStiffness)
+  float stiffness_ = 0.0f;  // lambda_min(K) at the optimum, N mm/rad
   // A at the measured pose, updated with it by EstimatePose (100 Hz), not
   // at every control step.
   core::StructureMatrix<float> measured_structure_;

@@ -107,10 +107,13 @@ enum class ControlLaw : uint8_t {
 // tensions (§5.3.1) within [lower_level_n, CommandMaxTension()], the lower
 // level that of §4.4. It sits above T_min so that a position loop can lower
 // a cable's tension as well as raise it: a loop clipped at T_min on half its
-// cables no longer holds the platform.
+// cables no longer holds the platform. A stiffness target (N mm/rad; 0:
+// none) raises the level until the module is that stiff in every direction
+// (stiff_tensions.h).
 struct DistributionParams {
   float lower_level_n;
   ControlLaw law;
+  float stiffness_target;
 };
 
 // 0x2080: the overrun budget of the control step (safety_monitor.h, Loop

@@ -1,7 +1,8 @@
 // Stiffness of a module (§4.4): the cables as linear springs of stiffness
 // k_i = k' / l_i (4.11, tension term neglected) give the Cartesian stiffness
 // K = k' A L^-1 A^T (4.12-4.14), and its Stiffness Condition Index
-// SCI = sigma_min / sigma_max (§4.6.2).
+// SCI = sigma_min / sigma_max (§4.6.2); with the tension term kept,
+// k_i = (k' + t_i) / l_i, and K's smallest eigenvalue.
 #ifndef CDRA_CORE_STIFFNESS_H_
 #define CDRA_CORE_STIFFNESS_H_
 
@@ -35,6 +36,40 @@ template <typename T>
 inline StiffnessMatrix<T> Stiffness(const ModuleGeometry<T>& g,
                                     const CableState<T>& s, const T& k_prime) {
   return Stiffness(Structure(g, s), s.length, k_prime);
+}
+
+// K with the tension term of (4.11) kept: k_i = (k' + t_i) / l_i, so that
+// K = A diag((k' + t_i) / l_i) A^T grows with the tensions (a stiffness
+// target, stiff_tensions.h). Tensions below zero count as zero (a slack
+// cable is no stiffer than an unloaded one).
+template <typename T>
+inline StiffnessMatrix<T> Stiffness(const StructureMatrix<T>& A,
+                                    const CableVector<T>& lengths,
+                                    const T& k_prime,
+                                    const CableVector<T>& tensions) {
+  CableVector<T> k(A.cols());
+  for (int i = 0; i < A.cols(); ++i) {
+    const T t = tensions(i) > T(0) ? tensions(i) : T(0);
+    k(i) = (k_prime + t) / lengths(i);
+  }
+  const StructureMatrix<T> a_k = A * k.asDiagonal();
+  return a_k.lazyProduct(A.transpose());
+}
+
+// The smallest eigenvalue of K (N mm/rad): the stiffness in the module's
+// softest direction. Like the SCI, a verdict on the plain values.
+template <typename T>
+inline typename ScalarTraits<T>::Real MinimumStiffness(
+    const StiffnessMatrix<T>& K) {
+  using Real = typename ScalarTraits<T>::Real;
+  using Mat = Eigen::Matrix<Real, 3, 3>;
+  if (K.rows() == 1) return Value(K(0, 0));
+  Mat k;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) k(i, j) = Value(K(i, j));
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat> es(k, Eigen::EigenvaluesOnly);
+  return es.eigenvalues()(0);  // ascending
 }
 
 // SCI (§4.6.2), in [0, 1]. K is symmetric positive semi-definite, so its
