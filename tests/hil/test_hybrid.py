@@ -52,3 +52,38 @@ def test_each_law_reaches_the_target(clean: Host, sims: Sims, node_id: int, law:
         assert mask == (1 << CABLES[node_id]) - 1, f"0x{mask:02x}"
         assert conditioning == 0.0
     assert tensions.min() > 4.5, tensions
+
+
+def test_a_stiffness_target_raises_the_tensions(clean: Host, sims: Sims) -> None:
+    """0x2070 sub 3 over the bus: the shoulder held at its target reports its stiffness (0x220A)
+    at the lower level (0x220B = 0x2070 sub 1); with a target 0.05 % above it (a configuration
+    object: written with the drives off) the same move raises the level and the plant's least
+    tension (docs/control.md, A stiffness target), and the module holds."""
+    h, t = clean, clean.transport
+    node_id, target = 1, MOVES[1]
+    sims.power_cycle(node_id, h.arm)
+    h.dirty.add(node_id)
+    node = h.node(node_id)
+
+    def hold() -> tuple[float, float, dict]:
+        result = cdra.bus.move_node(h.arm, node, target, tolerance=0.02, timeout=t.wall(6.0), sync_period=t.wall(0.004))
+        assert result.state.name == "OPERATION_ENABLED", node.fault_text()
+        truth = sims.truth_after(node_id, sims.truth(node_id)["time_s"] + 0.5)
+        return node.get((0x220A, 0)), node.get((0x220B, 0)), truth
+
+    level = node.get((0x2070, 1))
+    stiffness, found, before = hold()
+    assert stiffness > 1e5 and found == pytest.approx(level), (stiffness, found, level)
+    node.disable()
+    wanted = stiffness * 1.0005
+    node.set((0x2070, 3), wanted)
+    now, raised, after = hold()
+    STATS.add(
+        f"{t.name}: shoulder stiffness target {wanted:.0f} N mm/rad: {stiffness:.0f} at {level:.1f} N -> "
+        f"{now:.0f} at {raised:.1f} N; true tensions from {min(before['tensions_n']):.1f} to "
+        f"{min(after['tensions_n']):.1f} N"
+    )
+    assert now >= wanted and raised > level + 5.0, (now, raised)
+    assert min(after["tensions_n"]) > min(before["tensions_n"]) + 5.0
+    true = np.array(after["joints_rad"])[:3]
+    assert np.abs(true - np.array(target)).max() < 0.02
