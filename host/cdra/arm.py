@@ -100,9 +100,15 @@ class TensionReport:
     bounds: tuple[int, ...]  # per cable: -1 on t_min, 0 free, +1 on t_max (all 0 when not feasible)
     position_cables: tuple[int, ...]  # 1-based cable numbers, n of them
     conditioning: float  # smallest singular value of N_force, orthonormal N, in (0, 1]
+    # lambda_min of K = A diag((k' + t_i)/l_i) A^T at the tensions (4.11-4.14, the tension term
+    # kept), N mm/rad; None when not feasible or with rigid cables (k' = 0)
+    stiffness: float | None = None
+    level: float | None = None  # N: the lower level the tensions were found at (t_min, or above)
+    stiffness_target: float | None = None  # N mm/rad, when one was asked for (0x2070 sub 3)
+    stiffness_met: bool | None = None  # whether the target was reached
 
     def to_json(self) -> dict[str, Any]:
-        return {
+        out = {
             "tensions": None if self.tensions is None else _tolist(self.tensions),
             "feasible": self.feasible,
             "position_cables": list(self.position_cables),
@@ -110,7 +116,13 @@ class TensionReport:
             "moment": _tolist(self.moment),
             "t_min": self.t_min,
             "t_max": self.t_max,
+            "stiffness": self.stiffness,
+            "level": self.level,
         }
+        if self.stiffness_target is not None:
+            out["stiffness_target"] = self.stiffness_target
+            out["stiffness_met"] = self.stiffness_met
+        return out
 
 
 @dataclass(frozen=True)
@@ -272,18 +284,42 @@ class Module:
         return np.array([my])
 
     def tensions(
-        self, angles: Any, moment: Any = None, t_min: float | None = None, t_max: float | None = None
+        self,
+        angles: Any,
+        moment: Any = None,
+        t_min: float | None = None,
+        t_max: float | None = None,
+        stiffness_target: float | None = None,
     ) -> TensionReport:
         """The controller's minimum-norm tensions (N) at a posture for the moment D (N mm, see
         moment()), within [t_min, t_max]; by default the controller's (tension_limits: the EDS's
-        lower tension level and command maximum tension). Raises ValueError for bad input and
+        lower tension level and command maximum tension). With a stiffness target (N mm/rad,
+        0x2070 sub 3) the lower level is raised from t_min until lambda_min(K) reaches it, as the
+        controller does (docs/control.md), k' the EDS's. Raises ValueError for bad input and
         SingularPoseError where A has rank < n. No tensions within the bounds is a result:
         feasible False, tensions None."""
         q = self.angles(angles)
         d = self.moment(moment)
         lo, hi = self._tension_bounds(t_min, t_max)
-        a = _core.structure_matrix(self.geometry, _core.module_rotation(self.geometry, q))
-        sol = _core.minimum_norm_tensions(a, d, lo, hi)
+        k_prime = controller_defaults().k_prime
+        if stiffness_target is not None:
+            target = stiffness_target
+            if isinstance(target, bool) or not isinstance(target, int | float) or not math.isfinite(target):
+                raise ValueError(f"stiffness_target: expected a finite number (N mm/rad), got {target!r}")
+            if target < 0.0:
+                raise ValueError(f"stiffness_target {target:g} N mm/rad: must be at least 0 (0: none)")
+            if not k_prime > 0.0:
+                raise ValueError("stiffness_target: the EDS's cables are rigid (0x2030 sub 6 = 0): no stiffness model")
+        r = _core.module_rotation(self.geometry, q)
+        a = _core.structure_matrix(self.geometry, r)
+        lengths = _core.cable_lengths(self.geometry, r)
+        level: float | None = lo
+        met: bool | None = None
+        if stiffness_target is None:
+            sol = _core.minimum_norm_tensions(a, d, lo, hi)
+        else:
+            stiff = _core.tensions_for_stiffness(a, d, lengths, k_prime, lo, hi, float(stiffness_target))
+            sol, level, met = stiff.solution, float(stiff.level), bool(stiff.target_met)
         if sol.status == _core.TensionStatus.SINGULAR:
             raise SingularPoseError(
                 f"singular pose: the {self.name}'s cables span fewer than {self.dof} moment directions "
@@ -291,6 +327,9 @@ class Module:
             )
         choice = _core.best_position_cables(a)
         feasible = sol.status == _core.TensionStatus.OPTIMAL
+        stiffness = None
+        if feasible and k_prime > 0.0:
+            stiffness = float(_core.minimum_stiffness(a, lengths, k_prime, sol.tensions))
         return TensionReport(
             module=self.name,
             angles=q,
@@ -302,6 +341,10 @@ class Module:
             bounds=tuple(sol.bounds) if feasible else (0,) * self.cables,
             position_cables=tuple(i + 1 for i in range(self.cables) if choice.mask >> i & 1),
             conditioning=float(choice.conditioning),
+            stiffness=stiffness,
+            level=level if feasible else None,
+            stiffness_target=None if stiffness_target is None else float(stiffness_target),
+            stiffness_met=met,
         )
 
     @staticmethod
@@ -459,10 +502,16 @@ class Arm:
         return self.module(module).closure(angles)
 
     def tensions(
-        self, module: str, angles: Any, moment: Any = None, t_min: float | None = None, t_max: float | None = None
+        self,
+        module: str,
+        angles: Any,
+        moment: Any = None,
+        t_min: float | None = None,
+        t_max: float | None = None,
+        stiffness_target: float | None = None,
     ) -> TensionReport:
         """The controller's optimal tensions of one module (Module.tensions)."""
-        return self.module(module).tensions(angles, moment, t_min, t_max)
+        return self.module(module).tensions(angles, moment, t_min, t_max, stiffness_target)
 
     def tool_pose(self, joints: Mapping[str, Any]) -> FloatArray:
         """T_OF (3.35) from joint coordinates {"shoulder": [3], "elbow": [1], "wrist": [3]} (rad)."""

@@ -142,8 +142,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="The minimum-norm cable tensions T with A T = D within [tmin, tmax] (thesis 5.3.1, "
         "5.1-5.2), by the controller's own solver, and the n cables its hybrid law keeps under position "
         "control. Batch request: "
-        '{"module": "...", "angles": [...], "moment": [...], "t_min": N, "t_max": N} (the last three optional); '
-        'with gravity: "arm_angles": [7 values] instead of "angles", and "payload_kg".',
+        '{"module": "...", "angles": [...], "moment": [...], "t_min": N, "t_max": N, "stiffness_target": x} '
+        '(the last four optional); with gravity: "arm_angles": [7 values] instead of "angles", and "payload_kg".',
         epilog=UNITS_AND_FRAMES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -176,6 +176,14 @@ def build_parser() -> argparse.ArgumentParser:
         type=_float_arg,
         metavar="N",
         help=f"highest cable tension, N; default {TensionLimits.source('t_max')}",
+    )
+    tensions.add_argument(
+        "--stiffness-target",
+        type=_float_arg,
+        metavar="N_MM_PER_RAD",
+        help="raise the lower level from --tmin until the module's stiffness lambda_min(A diag((k' + t_i)/l_i) "
+        "A^T) reaches this, as the controller's 0x2070 sub 3 does (k' the EDS's 0x2030 sub 6; docs/control.md); "
+        "default none. The output's stiffness is that lambda_min, N mm/rad, and level the lower level used",
     )
     bus_commands.register(sub)
     return parser
@@ -268,15 +276,15 @@ def _closure(arm: Arm, request: dict[str, Any]) -> ClosureReport:
     return arm.closure(module, _number_list(_listed(req["angles"]), "angles"))
 
 
-def _optional_number(request: dict[str, Any], key: str) -> float | None:
+def _optional_number(request: dict[str, Any], key: str, unit: str = "N") -> float | None:
     value = request.get(key)
     if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)):
-        raise BadInput(f"{key}: expected a number (N) or null")
+        raise BadInput(f"{key}: expected a number ({unit}) or null")
     return value
 
 
 def _tensions(arm: Arm, request: dict[str, Any]) -> TensionReport:
-    optional = ["moment", "t_min", "t_max", "arm_angles", "payload_kg"]
+    optional = ["moment", "t_min", "t_max", "arm_angles", "payload_kg", "stiffness_target"]
     loaded = isinstance(request, dict) and "arm_angles" in request
     if loaded and "angles" in request:
         raise BadInput("tensions: give --angles or --arm-angles, not both")
@@ -286,14 +294,16 @@ def _tensions(arm: Arm, request: dict[str, Any]) -> TensionReport:
     if moment is not None:
         moment = _number_list(_listed(moment), "moment")
     t_min, t_max = _optional_number(req, "t_min"), _optional_number(req, "t_max")
+    target = _optional_number(req, "stiffness_target", "N mm/rad")
     if not loaded:
         if req.get("payload_kg") is not None:
             raise BadInput("tensions: a payload needs the whole arm's pose (--arm-angles, 7 angles)")
         angles = _number_list(_listed(req["angles"]), "angles")
-        return arm.tensions(module, angles, moment, t_min, t_max)
+        return arm.tensions(module, angles, moment, t_min, t_max, target)
     payload = _optional_number(req, "payload_kg")
     joints = _number_list(_listed(req["arm_angles"]), "arm_angles")
-    return statics.loaded_tensions(arm, module, joints, 0.0 if payload is None else payload, moment, t_min, t_max)
+    kg = 0.0 if payload is None else payload
+    return statics.loaded_tensions(arm, module, joints, kg, moment, t_min, t_max, target)
 
 
 HANDLERS: dict[str, Callable[[Arm, dict[str, Any]], Any]] = {
@@ -331,6 +341,7 @@ def _request_from_args(args: argparse.Namespace) -> dict[str, Any]:
         if args.moment is not None:
             request["moment"] = _numbers_text(args.moment, "moment")
         request["t_min"], request["t_max"] = args.tmin, args.tmax
+        request["stiffness_target"] = args.stiffness_target
     return request
 
 
@@ -339,7 +350,7 @@ def _single_request_options(args: argparse.Namespace) -> list[str]:
         "ik": ["pose", "theta_os2"],
         "fk": ["lengths"],
         "closure": ["module", "angles"],
-        "tensions": ["module", "angles", "moment", "tmin", "tmax", "arm_angles", "payload"],
+        "tensions": ["module", "angles", "moment", "tmin", "tmax", "arm_angles", "payload", "stiffness_target"],
     }[args.command]
     return ["--" + n.replace("_", "-") for n in names if getattr(args, n) is not None]
 
@@ -421,16 +432,30 @@ def _tensions_table(arm: Arm, r: TensionReport) -> list[str]:
         f"tension bounds:  {r.t_min:g} .. {r.t_max:g} N",
         f"feasible:        {feasible}",
         f"position cables: {' '.join(map(str, r.position_cables))} (conditioning {r.conditioning:.4f})",
+        *_stiffness_lines(r),
         "",
     ]
     rows = []
     for i in range(len(r.bounds)):
         control = "position" if i + 1 in r.position_cables else "tension"
         tension = "-" if r.tensions is None else _num(r.tensions[i], 2)
-        rows.append([str(i + 1), control, tension, BOUND_NAMES[r.bounds[i]]])
+        bound = BOUND_NAMES[r.bounds[i]]
+        if bound == "t_min" and r.level is not None and r.level > r.t_min:
+            bound = "level"  # raised for a stiffness target
+        rows.append([str(i + 1), control, tension, bound])
     out = io.StringIO()
     show(out, table(["cable", "control", "tension (N)", "on bound"], rows))
     return lines + out.getvalue().rstrip("\n").split("\n")
+
+
+def _stiffness_lines(r: TensionReport) -> list[str]:
+    if r.stiffness is None:
+        return []
+    lines = [f"stiffness:       {r.stiffness:.0f} N mm/rad (lambda_min of K, lower level {r.level:g} N)"]
+    if r.stiffness_target is not None:
+        verdict = "met" if r.stiffness_met else "out of reach: the stiffest feasible tensions"
+        lines.append(f"target:          {r.stiffness_target:.0f} N mm/rad, {verdict}")
+    return lines
 
 
 def _known_moment_line(r: TensionReport, names: Sequence[str]) -> list[str]:
@@ -477,7 +502,18 @@ FK_WARN_RESIDUAL_MM = 0.5
 # Options that always take one value. argparse would read a value that starts
 # with "-" (--angles -0.4,0.5,0) as an option; these take the next word as is.
 VALUE_OPTIONS = frozenset(
-    {"--arm", "--pose", "--theta-os2", "--lengths", "--module", "--angles", "--moment", "--tmin", "--tmax"}
+    {
+        "--arm",
+        "--pose",
+        "--theta-os2",
+        "--lengths",
+        "--module",
+        "--angles",
+        "--moment",
+        "--tmin",
+        "--tmax",
+        "--stiffness-target",
+    }
 )
 
 

@@ -197,6 +197,7 @@ def loaded_tensions(
     extra_moment: Any = None,
     t_min: float | None = None,
     t_max: float | None = None,
+    stiffness_target: float | None = None,
 ) -> LoadedTensionReport:
     """Module.tensions for D = D_known (gravity and payload at the 7 joint coordinates) + an extra
     moment (N mm, default 0). Raises ValueError for bad input, SingularPoseError where rank A < n."""
@@ -204,6 +205,6 @@ def loaded_tensions(
     m = arm.module(module)
     d_known = known_moments(arm, q, payload_kg)[module]
     extra = m.moment(extra_moment)
-    report = m.tensions(split_joints(q)[module], d_known + extra, t_min, t_max)
+    report = m.tensions(split_joints(q)[module], d_known + extra, t_min, t_max, stiffness_target)
     fields = {f.name: getattr(report, f.name) for f in dataclasses.fields(report)}
     return LoadedTensionReport(**fields, payload_kg=float(payload_kg), arm_angles=q, d_known=d_known)

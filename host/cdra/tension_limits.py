@@ -18,6 +18,7 @@ from cdra_protocol import od_model
 LOWER_LEVEL = (0x2070, 1)  # Tension distribution.Lower tension level, N
 MAX_TENSION = (0x2060, 2)  # Limits.Maximum tension, N
 UNIT_MAX_TENSION = (0x2030, 5)  # Cable actuation unit.Maximum tension, N
+CABLE_STIFFNESS = (0x2030, 6)  # Cable actuation unit.Cable stiffness, k' of (4.11), N
 
 
 def _entry(entry: tuple[int, int]) -> str:
@@ -28,6 +29,7 @@ def _entry(entry: tuple[int, int]) -> str:
 class TensionLimits:
     t_min: float  # N: the lower tension level
     t_max: float  # N: the command maximum tension
+    k_prime: float  # N: the cables' stiffness factor k' (4.11); 0 for rigid cables
 
     @staticmethod
     def source(bound: str) -> str:
@@ -47,4 +49,8 @@ def controller_defaults() -> TensionLimits:
     od = od_model.load_od(min(NODE_IDS.values()))
     limit = float(od_model.default(od, *MAX_TENSION))
     rating = float(od_model.default(od, *UNIT_MAX_TENSION))
-    return TensionLimits(t_min=float(od_model.default(od, *LOWER_LEVEL)), t_max=min(limit, rating))
+    return TensionLimits(
+        t_min=float(od_model.default(od, *LOWER_LEVEL)),
+        t_max=min(limit, rating),
+        k_prime=float(od_model.default(od, *CABLE_STIFFNESS)),
+    )

@@ -13,12 +13,14 @@
 #include <vector>
 
 #include "bindings.h"
+#include "cdra/core/stiff_tensions.h"
 #include "convert.h"
 
 namespace cdra::host {
 namespace {
 
 using TensionSolutionD = core::TensionSolution<double>;
+using StiffTensionsD = core::StiffTensions<double>;
 
 core::WrenchVector<double> ToMoment(const core::StructureMatrix<double>& a,
                                     const VecX& d) {
@@ -104,6 +106,51 @@ void BindTensionDistribution(nb::module_& m) {
       nb::arg("t_max"),
       "The minimum-norm tensions within [t_min, t_max] that balance D (A T = "
       "D), as the controller computes them (§5.3.1, after 5.2).");
+
+  nb::class_<StiffTensionsD>(
+      m, "StiffTensions",
+      "The optimum for a stiffness target (stiff_tensions.h).")
+      .def_ro("solution", &StiffTensionsD::solution,
+              "the minimum-norm optimum at `level`")
+      .def_ro("level", &StiffTensionsD::level,
+              "the lower level it was found at, N")
+      .def_ro("stiffness", &StiffTensionsD::stiffness,
+              "lambda_min(K) at the solution, N mm/rad (0 if infeasible)")
+      .def_ro("target_met", &StiffTensionsD::target_met);
+  m.def(
+      "tensions_for_stiffness",
+      [](const MatX& a, const VecX& d, const VecX& lengths, double k_prime,
+         double t_min, double t_max, double target) {
+        const core::StructureMatrix<double> s = ToStructure(a);
+        RequireBounds(t_min, t_max);
+        Require(std::isfinite(k_prime) && k_prime > 0.0,
+                "cable stiffness k': must be a positive number of N");
+        Require(std::isfinite(target) && target >= 0.0,
+                "stiffness target: must be a number >= 0 (N mm/rad)");
+        const int m = static_cast<int>(s.cols());
+        return core::TensionsForStiffness(s, ToMoment(s, d),
+                                          ToCableVector(lengths, m, "lengths"),
+                                          k_prime, t_min, t_max, target);
+      },
+      nb::arg("structure_matrix"), nb::arg("moment"), nb::arg("lengths"),
+      nb::arg("k_prime"), nb::arg("t_min"), nb::arg("t_max"), nb::arg("target"),
+      "The minimum-norm tensions at the lowest lower level in [t_min, t_max] "
+      "whose stiffness lambda_min(A diag((k' + t_i)/l_i) A^T) reaches "
+      "`target` (N mm/rad), as the controller's 0x2070 sub 3 does.");
+  m.def(
+      "minimum_stiffness",
+      [](const MatX& a, const VecX& lengths, double k_prime,
+         const VecX& tensions) {
+        const core::StructureMatrix<double> s = ToStructure(a);
+        const int m = static_cast<int>(s.cols());
+        return core::MinimumStiffness<double>(
+            core::Stiffness(s, ToCableVector(lengths, m, "lengths"), k_prime,
+                            ToCableVector(tensions, m, "tensions")));
+      },
+      nb::arg("structure_matrix"), nb::arg("lengths"), nb::arg("k_prime"),
+      nb::arg("tensions"),
+      "lambda_min of K = A diag((k' + t_i)/l_i) A^T (4.11-4.14 with the "
+      "tension term kept), N mm/rad.");
 }
 
 }  // namespace cdra::host

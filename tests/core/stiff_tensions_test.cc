@@ -69,9 +69,9 @@ TEST(StiffTensionsTest, TheLevelFoundIsTheLowestThatMeetsTheTarget) {
   const double stiff = StiffnessAt(p, kSoft, 60.0);
   ASSERT_GT(stiff, soft * 1.02) << "the tensions should count with k' = 500";
   const double target = 0.5 * (soft + stiff);
-  const StiffTensions<double> s = TensionsForStiffness(
-      p.A, WrenchVector<double>::Zero(3).eval(), p.lengths, kSoft, kC0, kTMax,
-      target);
+  const StiffTensions<double> s =
+      TensionsForStiffness(p.A, WrenchVector<double>::Zero(3).eval(), p.lengths,
+                           kSoft, kC0, kTMax, target);
   ASSERT_TRUE(s.target_met);
   EXPECT_GE(s.stiffness, target);
   double lowest = kC0;  // by a scan at 0.01 N
@@ -88,9 +88,9 @@ TEST(StiffTensionsTest, AnUnreachableTargetGivesTheStiffestFeasible) {
   double top = kC0;  // the highest feasible level, by a scan
   while (StiffnessAt(p, kSoft, top + 0.01) >= 0.0) top += 0.01;
   const double most = StiffnessAt(p, kSoft, top);
-  const StiffTensions<double> s = TensionsForStiffness(
-      p.A, WrenchVector<double>::Zero(3).eval(), p.lengths, kSoft, kC0, kTMax,
-      2.0 * most);
+  const StiffTensions<double> s =
+      TensionsForStiffness(p.A, WrenchVector<double>::Zero(3).eval(), p.lengths,
+                           kSoft, kC0, kTMax, 2.0 * most);
   EXPECT_FALSE(s.target_met);
   ASSERT_EQ(s.solution.status, TensionStatus::kOptimal);
   EXPECT_NEAR(s.stiffness, most, 0.01 * most);
@@ -112,15 +112,15 @@ TEST(StiffTensionsTest, FloatAgreesWithDouble) {
   const Pose p = Shoulder();
   const double target =
       0.5 * (StiffnessAt(p, kSoft, kC0) + StiffnessAt(p, kSoft, 60.0));
-  const StiffTensions<double> d = TensionsForStiffness(
-      p.A, WrenchVector<double>::Zero(3).eval(), p.lengths, kSoft, kC0, kTMax,
-      target);
-  const StiffTensions<float> f = TensionsForStiffness(
-      StructureMatrix<float>(p.A.cast<float>()),
-      WrenchVector<float>::Zero(3).eval(),
-      CableVector<float>(p.lengths.cast<float>()), 500.0f,
-      static_cast<float>(kC0), static_cast<float>(kTMax),
-      static_cast<float>(target));
+  const StiffTensions<double> d =
+      TensionsForStiffness(p.A, WrenchVector<double>::Zero(3).eval(), p.lengths,
+                           kSoft, kC0, kTMax, target);
+  const StiffTensions<float> f =
+      TensionsForStiffness(StructureMatrix<float>(p.A.cast<float>()),
+                           WrenchVector<float>::Zero(3).eval(),
+                           CableVector<float>(p.lengths.cast<float>()), 500.0f,
+                           static_cast<float>(kC0), static_cast<float>(kTMax),
+                           static_cast<float>(target));
   EXPECT_TRUE(f.target_met);
   EXPECT_NEAR(f.level, d.level, 0.2);
 }

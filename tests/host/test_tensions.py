@@ -368,3 +368,62 @@ def test_help_names_the_units_and_where_the_defaults_come_from() -> None:
     text = " ".join(r.stdout.split())
     assert "N mm" in text and "rad" in text and "0x2070 sub 1" in text and "0x2060 sub 2" in text
     assert "tensions" in run_cli("--help").stdout
+
+
+# --- the stiffness and a stiffness target (0x2070 sub 3, docs/control.md) ---------------------
+
+
+def eds_cable_stiffness() -> float:
+    eds = configparser.ConfigParser(strict=False, interpolation=None)
+    eds.optionxform = str
+    eds.read(od_model.EDS_PATH, encoding="utf-8")
+    assert eds["2030sub6"]["ParameterName"] == "Cable stiffness"
+    return float(eds["2030sub6"]["DefaultValue"])
+
+
+def lambda_min(module: cdra.Module, angles: Any, tensions: Any) -> float:
+    """lambda_min of K = A diag((k' + t_i)/l_i) A^T (4.11-4.14, the tension term kept), by numpy."""
+    a = structure(module, angles)
+    k = (eds_cable_stiffness() + np.asarray(tensions)) / module.lengths(angles)
+    return float(np.linalg.eigvalsh(a @ np.diag(k) @ a.T)[0])
+
+
+def test_the_stiffness_is_lambda_min_of_k_with_the_tension_term() -> None:
+    wrist = cdra.Arm.load().module("wrist")
+    out = one_json(run_cli("tensions", "--module", "wrist", "--angles", "0.2,0.3,0", "--json"))
+    assert out["level"] == out["t_min"] and "stiffness_target" not in out
+    assert out["stiffness"] == pytest.approx(lambda_min(wrist, [0.2, 0.3, 0.0], out["tensions"]), rel=1e-9)
+
+
+def test_a_stiffness_target_raises_the_level_to_the_lowest_that_meets_it() -> None:
+    shoulder = cdra.Arm.load().module("shoulder")
+    q = [0.1, 0.3, 0.0]
+    low = lambda_min(shoulder, q, shoulder.tensions(q).tensions)
+    high = lambda_min(shoulder, q, shoulder.tensions(q, t_min=60.0).tensions)
+    assert high > low  # the tensions stiffen the cables, if barely with k' = 5e4 N
+    target = 0.5 * (low + high)
+    args = ["tensions", "--module", "shoulder", "--angles", "0.1,0.3,0", "--stiffness-target", repr(target)]
+    out = one_json(run_cli(*args, "--json"))
+    assert out["stiffness_met"] is True and out["stiffness_target"] == target
+    assert out["stiffness"] >= target
+    assert 24.5 < out["level"] < 60.0 and min(out["tensions"]) == pytest.approx(out["level"], abs=1e-6)
+    below = shoulder.tensions(q, t_min=out["level"] - 0.1).tensions
+    assert lambda_min(shoulder, q, below) < target, "0.1 N lower would not do: the lowest level"
+    table = run_cli(*args)
+    assert table.returncode == 0 and "met" in table.stdout and "level" in table.stdout
+
+
+def test_a_target_out_of_reach_gives_the_stiffest_feasible_tensions() -> None:
+    out = one_json(
+        run_cli("tensions", "--module", "shoulder", "--angles", "0.1,0.3,0", "--stiffness-target", "1e9", "--json")
+    )
+    assert out["feasible"] and out["stiffness_met"] is False and out["stiffness"] < 1e9
+    assert max(out["tensions"]) <= out["t_max"] + 1e-9 and out["level"] > 100.0
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"), [("-5", "must be at least 0"), ("abc", "expected a number"), ("inf", "finite")]
+)
+def test_a_bad_stiffness_target_is_one_line(value: str, expected: str) -> None:
+    err = one_error_line(run_cli("tensions", "--module", "elbow", "--angles", "0.5", "--stiffness-target", value))
+    assert expected in err, err

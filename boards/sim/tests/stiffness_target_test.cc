@@ -41,9 +41,8 @@ Held HoldWithTarget(float target) {
   }
   for (int j = 0; j < 3; ++j) {
     h.worst_joint_error = std::max(
-        h.worst_joint_error,
-        std::abs(static_cast<double>(m.controller.measurement().joints(j) -
-                                     q(j))));
+        h.worst_joint_error, std::abs(static_cast<double>(
+                                 m.controller.measurement().joints(j) - q(j))));
   }
   return h;
 }
@@ -75,9 +74,10 @@ TEST(StiffnessTarget, ATargetAboveItRaisesTheTensions) {
 TEST(StiffnessTarget, AnUnreachableTargetGivesTheStiffestOnOffer) {
   const Held plain = HoldWithTarget(0.0f);
   const Held most = HoldWithTarget(plain.stiffness * 2.0f);
-  std::printf("target %.0f N mm/rad: %.0f at %.1f N (true tensions from %.1f N)\n",
-              plain.stiffness * 2.0, most.stiffness, most.level,
-              most.least_true_tension);
+  std::printf(
+      "target %.0f N mm/rad: %.0f at %.1f N (true tensions from %.1f N)\n",
+      plain.stiffness * 2.0, most.stiffness, most.level,
+      most.least_true_tension);
   EXPECT_LT(most.stiffness, plain.stiffness * 2.0f);
   EXPECT_GT(most.stiffness, plain.stiffness);
   EXPECT_GT(most.level, 100.0f);  // far up the range, within T_max

@@ -50,8 +50,8 @@ StiffTensions<T> StiffnessAtLevel(const StructureMatrix<T>& A,
   s.level = level;
   s.solution = MinimumNormTensions(A, D, level, t_max);
   if (s.solution.status == TensionStatus::kOptimal) {
-    s.stiffness = MinimumStiffness(
-        Stiffness(A, lengths, k_prime, s.solution.tensions));
+    s.stiffness =
+        MinimumStiffness(Stiffness(A, lengths, k_prime, s.solution.tensions));
   }
   return s;
 }
@@ -77,8 +77,7 @@ StiffTensions<T> TensionsForStiffness(const StructureMatrix<T>& A,
   // hi it is infeasible or meets it.
   T lo = c0;
   T hi = t_max;
-  StiffTensions<T> at_hi =
-      StiffnessAtLevel(A, D, lengths, k_prime, hi, t_max);
+  StiffTensions<T> at_hi = StiffnessAtLevel(A, D, lengths, k_prime, hi, t_max);
   for (int k = 0; k < iterations; ++k) {
     const T mid = (lo + hi) / T(2);
     StiffTensions<T> s = StiffnessAtLevel(A, D, lengths, k_prime, mid, t_max);
