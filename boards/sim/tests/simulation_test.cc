@@ -409,6 +409,17 @@ bool Sent(const std::vector<std::pair<uint16_t, uint8_t>>& emcys, uint16_t code,
          emcys.end();
 }
 
+// The module enabled and held for 1 s, cable 1 cut 1 ms from now (the
+// frames so far taken).
+void EnableThenCutCable1(Bench* b) {
+  b->sim().Start();
+  b->Nmt(0x01);
+  Enable(b);
+  b->Run(1.0);
+  b->Take();
+  b->sim().CutAt(b->sim().now_us() + 1000, 0);
+}
+
 // §2.3's redundancy: the shoulder (6 cables, n = 3) is still tension-closed
 // at home without cable 1 (the rest need a 6.7 : 1 spread, within the
 // bounds from the lower level), so it holds on the other five: EMCY 0xFF10
@@ -417,14 +428,9 @@ bool Sent(const std::vector<std::pair<uint16_t, uint8_t>>& emcys, uint16_t code,
 TEST(SafetyTest, TheShoulderHoldsOnFiveCablesWhenOneIsCut) {
   FakeStorage storage(kStorageBytes);
   Bench b(core::kShoulder, &storage);
-  b.sim().Start();
-  b.Nmt(0x01);
-  Enable(&b);
-  b.Run(1.0);
-  b.Take();
+  EnableThenCutCable1(&b);
   const ModulePlant& plant = b.sim().plant();
   const Eigen::Matrix3d before = plant.rotation();
-  b.sim().CutAt(b.sim().now_us() + 1000, 0);
   double worst = 0.0;
   double peak_n = 0.0;     // the first 0.1 s
   double settled_n = 0.0;  // after
@@ -469,12 +475,7 @@ TEST(SafetyTest, TheShoulderHoldsOnFiveCablesWhenOneIsCut) {
 TEST(SafetyTest, TheElbowQuickStopsWhenACableIsCut) {
   FakeStorage storage(kStorageBytes);
   Bench b(core::kElbow, &storage);
-  b.sim().Start();
-  b.Nmt(0x01);
-  Enable(&b);
-  b.Run(1.0);
-  b.Take();
-  b.sim().CutAt(b.sim().now_us() + 1000, 0);
+  EnableThenCutCable1(&b);
   b.Run(0.1);
   const auto emcys = Emcys(b.Take(), b.node());
   EXPECT_TRUE(Sent(emcys, 0xFF11, 1));
@@ -563,14 +564,9 @@ TEST(SafetyTest, ACollisionWithYieldLetsThePlatformGiveWay) {
 TEST(SafetyTest, TheWristWithoutACableGoesLimpButTaut) {
   FakeStorage storage(kStorageBytes);
   Bench b(core::kWrist, &storage);
-  b.sim().Start();
-  b.Nmt(0x01);
-  Enable(&b);
-  b.Run(1.0);
-  b.Take();
+  EnableThenCutCable1(&b);
   const ModulePlant& plant = b.sim().plant();
   const Eigen::Matrix3d before = plant.rotation();
-  b.sim().CutAt(b.sim().now_us() + 1000, 0);
   b.Run(2.0);
   const auto emcys = Emcys(b.Take(), b.node());
   EXPECT_TRUE(Sent(emcys, 0xFF11, 1));
