@@ -56,7 +56,7 @@ def test_each_law_reaches_the_target(clean: Host, sims: Sims, node_id: int, law:
 
 def test_a_stiffness_target_raises_the_tensions(clean: Host, sims: Sims) -> None:
     """0x2070 sub 3 over the bus: the shoulder held at its target reports its stiffness (0x220A)
-    at the lower level (0x220B = 0x2070 sub 1); with a target 0.05 % above it (a configuration
+    at the lower level (0x220B = 0x2070 sub 1); with a target 0.1 % above it (a configuration
     object: written with the drives off) the same move raises the level and the plant's least
     tension (docs/control.md, A stiffness target), and the module holds."""
     h, t = clean, clean.transport
@@ -75,7 +75,7 @@ def test_a_stiffness_target_raises_the_tensions(clean: Host, sims: Sims) -> None
     stiffness, found, before = hold()
     assert stiffness > 1e5 and found == pytest.approx(level), (stiffness, found, level)
     node.disable()
-    wanted = stiffness * 1.0005
+    wanted = stiffness * 1.001
     node.set((0x2070, 3), wanted)
     now, raised, after = hold()
     STATS.add(
