@@ -315,21 +315,23 @@ class Module:
         lengths = _core.cable_lengths(self.geometry, r)
         level: float | None = lo
         met: bool | None = None
+        stiffness: float | None = None
+        optimal = _core.TensionStatus.OPTIMAL
         if stiffness_target is None:
             sol = _core.minimum_norm_tensions(a, d, lo, hi)
+            if sol.status == optimal and k_prime > 0.0:
+                stiffness = float(_core.minimum_stiffness(a, lengths, k_prime, sol.tensions))
         else:
             stiff = _core.tensions_for_stiffness(a, d, lengths, k_prime, lo, hi, float(stiffness_target))
             sol, level, met = stiff.solution, float(stiff.level), bool(stiff.target_met)
+            stiffness = float(stiff.stiffness) if sol.status == optimal else None
         if sol.status == _core.TensionStatus.SINGULAR:
             raise SingularPoseError(
                 f"singular pose: the {self.name}'s cables span fewer than {self.dof} moment directions "
                 f"at {', '.join(f'{n}={x:g}' for n, x in zip(self.joint_names, q, strict=True))}"
             )
         choice = _core.best_position_cables(a)
-        feasible = sol.status == _core.TensionStatus.OPTIMAL
-        stiffness = None
-        if feasible and k_prime > 0.0:
-            stiffness = float(_core.minimum_stiffness(a, lengths, k_prime, sol.tensions))
+        feasible = sol.status == optimal
         return TensionReport(
             module=self.name,
             angles=q,

@@ -533,9 +533,9 @@ void App::ApplyEStop(bool pressed) {
 
 // Degraded mode where the remaining cables hold the module, else a quick
 // stop with the remaining cables held (lost_cable.h): on position where
-// they are not closed (the load may be their antagonist), yielding where
-// they are closed only at a spread the loops cannot hold (following the
-// pose they pull it to keeps every one of them taut).
+// they are not closed (the load may be their antagonist), limp on their
+// tension loops where they are closed only at a spread the loops cannot
+// hold (a position hold there drives the module into its limits).
 void App::LoseCables(core::CableMask fresh) {
   controller_.LoseCables(fresh);
   const RemainingCables remaining = controller_.Remaining();

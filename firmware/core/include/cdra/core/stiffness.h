@@ -20,24 +20,6 @@ template <typename T>
 using StiffnessMatrix =
     Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 3, 3>;
 
-// K = k' A L^-1 A^T (4.12), L^-1 = diag(1 / l_i).
-template <typename T>
-inline StiffnessMatrix<T> Stiffness(const StructureMatrix<T>& A,
-                                    const CableVector<T>& lengths,
-                                    const T& k_prime) {
-  // Lazy product: with up to kMaxCables = 8 terms Eigen's blocked GEMM
-  // path (which links malloc) would be taken otherwise.
-  const StructureMatrix<T> a_l = A * lengths.cwiseInverse().asDiagonal();
-  return k_prime * a_l.lazyProduct(A.transpose());
-}
-
-// K at the cable state s of module g.
-template <typename T>
-inline StiffnessMatrix<T> Stiffness(const ModuleGeometry<T>& g,
-                                    const CableState<T>& s, const T& k_prime) {
-  return Stiffness(Structure(g, s), s.length, k_prime);
-}
-
 // K with the tension term of (4.11) kept: k_i = (k' + t_i) / l_i, so that
 // K = A diag((k' + t_i) / l_i) A^T grows with the tensions (a stiffness
 // target, stiff_tensions.h). Tensions below zero count as zero (a slack
@@ -52,24 +34,53 @@ inline StiffnessMatrix<T> Stiffness(const StructureMatrix<T>& A,
     const T t = tensions(i) > T(0) ? tensions(i) : T(0);
     k(i) = (k_prime + t) / lengths(i);
   }
+  // Lazy product: with up to kMaxCables = 8 terms Eigen's blocked GEMM
+  // path (which links malloc) would be taken otherwise.
   const StructureMatrix<T> a_k = A * k.asDiagonal();
   return a_k.lazyProduct(A.transpose());
 }
+
+// K = k' A L^-1 A^T (4.12), L^-1 = diag(1 / l_i): the tension term
+// neglected, as (4.11) does.
+template <typename T>
+inline StiffnessMatrix<T> Stiffness(const StructureMatrix<T>& A,
+                                    const CableVector<T>& lengths,
+                                    const T& k_prime) {
+  return Stiffness(A, lengths, k_prime, CableVector<T>::Zero(A.cols()).eval());
+}
+
+// K at the cable state s of module g.
+template <typename T>
+inline StiffnessMatrix<T> Stiffness(const ModuleGeometry<T>& g,
+                                    const CableState<T>& s, const T& k_prime) {
+  return Stiffness(Structure(g, s), s.length, k_prime);
+}
+
+namespace internal {
+
+// The eigenvalues of a 3 x 3 K, ascending, by a symmetric eigen-solver on
+// the plain values (the verdicts below are not differentiated).
+template <typename T>
+Eigen::Matrix<typename ScalarTraits<T>::Real, 3, 1> PlainEigenvalues(
+    const StiffnessMatrix<T>& K) {
+  using Mat = Eigen::Matrix<typename ScalarTraits<T>::Real, 3, 3>;
+  Mat k;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) k(i, j) = Value(K(i, j));
+  }
+  return Eigen::SelfAdjointEigenSolver<Mat>(k, Eigen::EigenvaluesOnly)
+      .eigenvalues();
+}
+
+}  // namespace internal
 
 // The smallest eigenvalue of K (N mm/rad): the stiffness in the module's
 // softest direction. Like the SCI, a verdict on the plain values.
 template <typename T>
 inline typename ScalarTraits<T>::Real MinimumStiffness(
     const StiffnessMatrix<T>& K) {
-  using Real = typename ScalarTraits<T>::Real;
-  using Mat = Eigen::Matrix<Real, 3, 3>;
   if (K.rows() == 1) return Value(K(0, 0));
-  Mat k;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) k(i, j) = Value(K(i, j));
-  }
-  const Eigen::SelfAdjointEigenSolver<Mat> es(k, Eigen::EigenvaluesOnly);
-  return es.eigenvalues()(0);  // ascending
+  return internal::PlainEigenvalues(K)(0);
 }
 
 // SCI (§4.6.2), in [0, 1]. K is symmetric positive semi-definite, so its
@@ -80,14 +91,8 @@ template <typename T>
 inline typename ScalarTraits<T>::Real StiffnessConditionIndex(
     const StiffnessMatrix<T>& K) {
   using Real = typename ScalarTraits<T>::Real;
-  using Mat = Eigen::Matrix<Real, 3, 3>;
   if (K.rows() == 1) return Value(K(0, 0)) != Real(0) ? Real(1) : Real(0);
-  Mat k;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) k(i, j) = Value(K(i, j));
-  }
-  const Eigen::SelfAdjointEigenSolver<Mat> es(k, Eigen::EigenvaluesOnly);
-  const Eigen::Matrix<Real, 3, 1> s = es.eigenvalues().cwiseAbs();
+  const Eigen::Matrix<Real, 3, 1> s = internal::PlainEigenvalues(K).cwiseAbs();
   const Real hi = s.maxCoeff();
   return hi > Real(0) ? s.minCoeff() / hi : Real(0);
 }
