@@ -15,12 +15,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import signal
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -28,6 +30,8 @@ from hil_support import STATS, Host, Sims
 
 import cdra.bus
 from cdra.bus.drive import DriveState
+from cdra.bus.network import Emcy
+from cdra.bus.node import ModuleNode
 
 SHOULDER, ELBOW, WRIST = 1, 2, 3
 EVENT_AT_S = 3.0  # virtual s after the sim's start: past boot-up, enable and take-up
@@ -81,17 +85,38 @@ def restore(h: Host, sims: Sims, node: int) -> None:
     h.dirty.discard(node)
 
 
+@dataclass
+class Cut:
+    node: ModuleNode
+    since: float  # monotonic, before the enable
+    before: dict  # the true state just before the cut
+    emcy: Emcy  # the first EMCY of `code`, item 1
+
+
+@contextlib.contextmanager
+def cable_1_cut(h: Host, sims: Sims, node_id: int, code: int) -> Iterator[Cut]:
+    """The module's sim restarted to cut cable 1 at EVENT_AT_S, enabled before it; the EMCY `code`
+    for cable 1 awaited; the sim restored without the cut afterwards."""
+    t = h.transport
+    start_with(h, sims, node_id, ["--cut-cable", "1", "--cut-at", repr(EVENT_AT_S)])
+    try:
+        node = h.node(node_id)
+        since = time.monotonic()
+        before = enable_before_event(h, sims, node_id)
+        emcy = h.arm.emcy.wait(node_id, code, t.wall(EVENT_AT_S) + 2.0, since)
+        assert emcy is not None, f"no EMCY 0x{code:04X} on losing cable 1"
+        assert emcy.item == 1, emcy
+        yield Cut(node, since, before, emcy)
+    finally:
+        restore(h, sims, node_id)
+
+
 @pytest.mark.plant
 def test_the_shoulder_holds_on_five_cables_when_one_is_cut(clean: Host, sims: Sims) -> None:
     h, t = clean, clean.transport
-    start_with(h, sims, SHOULDER, ["--cut-cable", "1", "--cut-at", repr(EVENT_AT_S)])
-    try:
-        node = h.node(SHOULDER)
-        since = time.monotonic()
-        before = enable_before_event(h, sims, SHOULDER)
-        emcy = h.arm.emcy.wait(SHOULDER, CABLE_LOST, t.wall(EVENT_AT_S) + 2.0, since)
-        assert emcy is not None, "no EMCY 0xFF10 (cable lost, degraded)"
-        assert emcy.item == 1 and isinstance(emcy.value, float) and emcy.value > 1.0, emcy
+    with cable_1_cut(h, sims, SHOULDER, CABLE_LOST) as cut:
+        node, before, emcy = cut.node, cut.before, cut.emcy
+        assert isinstance(emcy.value, float) and emcy.value > 1.0, emcy
         samples = [sims.truth_after(SHOULDER, EVENT_AT_S + 0.1 * k) for k in range(1, 11)]
         assert node.drive_state() == DriveState.OPERATION_ENABLED, node.fault_text()
         assert node.get_raw((0x2208, 0)) == 1
@@ -108,21 +133,13 @@ def test_the_shoulder_holds_on_five_cables_when_one_is_cut(clean: Host, sims: Si
             f"the pose moved {worst * 1e3:.1f} mrad at most (0.1 s samples), "
             f"{last * 1e3:.2f} mrad at rest; remaining tensions {min(remaining):.1f}-{max(remaining):.1f} N"
         )
-    finally:
-        restore(h, sims, SHOULDER)
 
 
 @pytest.mark.plant
 def test_the_elbow_quick_stops_holding_its_other_cable(clean: Host, sims: Sims) -> None:
     h, t = clean, clean.transport
-    start_with(h, sims, ELBOW, ["--cut-cable", "1", "--cut-at", repr(EVENT_AT_S)])
-    try:
-        node = h.node(ELBOW)
-        since = time.monotonic()
-        enable_before_event(h, sims, ELBOW)
-        emcy = h.arm.emcy.wait(ELBOW, CABLE_LOST_NO_CLOSURE, t.wall(EVENT_AT_S) + 2.0, since)
-        assert emcy is not None, "no EMCY 0xFF11 (cable lost, no closure)"
-        assert emcy.item == 1, emcy
+    with cable_1_cut(h, sims, ELBOW, CABLE_LOST_NO_CLOSURE) as cut:
+        node = cut.node
         assert node._wait_state({DriveState.QUICK_STOP_ACTIVE}, t.state_timeout) == DriveState.QUICK_STOP_ACTIVE
         assert node.error_code() == CABLE_LOST_NO_CLOSURE
         assert node.get_raw((0x2208, 0)) == 1
@@ -132,8 +149,6 @@ def test_the_elbow_quick_stops_holding_its_other_cable(clean: Host, sims: Sims) 
             f"{t.name}: elbow cable 1 cut: EMCY 0xFF11, quick stop with cable 2 held "
             f"({after['tensions_n'][1]:.1f} N, torque {after['torques_nm'][1]:.4f} N m at +0.15 s)"
         )
-    finally:
-        restore(h, sims, ELBOW)
 
 
 @pytest.mark.plant
@@ -142,20 +157,14 @@ def test_the_wrist_without_a_cable_goes_limp_but_taut(clean: Host, sims: Sims) -
     the remaining cables on their tension loops at the lower level (0x2070 sub 1); the wrist
     swings to its stop and rests there taut, drives on, no fault (docs/safety.md)."""
     h, t = clean, clean.transport
-    start_with(h, sims, WRIST, ["--cut-cable", "1", "--cut-at", repr(EVENT_AT_S)])
-    try:
-        node = h.node(WRIST)
-        since = time.monotonic()
-        before = enable_before_event(h, sims, WRIST)
-        emcy = h.arm.emcy.wait(WRIST, CABLE_LOST_NO_CLOSURE, t.wall(EVENT_AT_S) + 2.0, since)
-        assert emcy is not None, "no EMCY 0xFF11 (cable lost, not holdable)"
-        assert emcy.item == 1, emcy
+    with cable_1_cut(h, sims, WRIST, CABLE_LOST_NO_CLOSURE) as cut:
+        node = cut.node
         assert node._wait_state({DriveState.QUICK_STOP_ACTIVE}, t.state_timeout) == DriveState.QUICK_STOP_ACTIVE
         rest = sims.truth_after(WRIST, EVENT_AT_S + 2.0)
         assert node.drive_state() == DriveState.QUICK_STOP_ACTIVE, node.fault_text()
         assert node.error_code() == CABLE_LOST_NO_CLOSURE
         assert node.get_raw((0x2208, 0)) == 1
-        faults = [e for e in h.arm.emcy.since(since, WRIST) if 0 < e.code < 0xFF00]
+        faults = [e for e in h.arm.emcy.since(cut.since, WRIST) if 0 < e.code < 0xFF00]
         assert not faults, faults
         level = node.get((0x2070, 1))
         remaining = rest["tensions_n"][1:6]
@@ -163,11 +172,9 @@ def test_the_wrist_without_a_cable_goes_limp_but_taut(clean: Host, sims: Sims) -
         assert rest["torques_nm"][0] == 0.0, "the lost cable is unpowered"
         STATS.add(
             f"{t.name}: wrist cable 1 cut: EMCY 0xFF11, quick stop, limp: rests "
-            f"{turned(before, rest):.2f} rad from home (theta {rest['joints_rad'][1]:.2f} rad), remaining "
+            f"{turned(cut.before, rest):.2f} rad from home (theta {rest['joints_rad'][1]:.2f} rad), remaining "
             f"tensions {min(remaining):.1f}-{max(remaining):.1f} N (level {level:.1f})"
         )
-    finally:
-        restore(h, sims, WRIST)
 
 
 def bump(h: Host, sims: Sims, nm: float, ms: float, reaction: int) -> tuple[dict, object]:
