@@ -17,6 +17,7 @@ include(cmake/cdra_python.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)
+add_subdirectory(calibration)  # needs Ceres; the firmware never links it
 if(EXISTS ${PROJECT_SOURCE_DIR}/protocol/CMakeLists.txt)
   add_subdirectory(protocol)  # the DBC generated from the EDS
 endif()
@@ -24,6 +25,7 @@ endif()
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests/core)
+  add_subdirectory(tests/calibration)
   foreach(part canopen app)
     if(EXISTS ${PROJECT_SOURCE_DIR}/tests/firmware/${part}/CMakeLists.txt)
       add_subdirectory(tests/firmware/${part})

@@ -22,12 +22,14 @@ if(NOT nanobind_DIR)
 endif()
 find_package(nanobind CONFIG REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)  # the calibration solvers (../calibration)
 
 set(CDRA_CORE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../firmware/core/include)
 if(NOT EXISTS ${CDRA_CORE_INCLUDE}/cdra/core/types.h)
   message(FATAL_ERROR "cdra core headers not found at ${CDRA_CORE_INCLUDE}: "
                       "build the host package from the cdra repository")
 endif()
+set(CDRA_CALIBRATION_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../calibration/include)
 
 nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/main.cc
@@ -45,8 +47,9 @@ nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/gravity.cc
   src/lie.cc
   src/pose.cc)
-target_include_directories(_core PRIVATE ${CDRA_CORE_INCLUDE} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(_core PRIVATE Eigen3::Eigen)
+target_include_directories(_core PRIVATE ${CDRA_CORE_INCLUDE} ${CDRA_CALIBRATION_INCLUDE}
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(_core PRIVATE Eigen3::Eigen Ceres::ceres)
 target_compile_definitions(_core PRIVATE EIGEN_MPL2_ONLY)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 
