@@ -24,7 +24,8 @@ double MaxPointError(const core::ModuleGeometry<double>& a,
                   (a.platform - b.platform).cwiseAbs().maxCoeff());
 }
 
-// The true offsets c_i = l_home,nominal - |p_i - b_i|_true (model (1) at R = I).
+// The true offsets c_i = l_home,nominal - |p_i - b_i|_true (model (1) at R =
+// I).
 Eigen::VectorXd TrueOffsets(const core::ModuleGeometry<double>& nominal,
                             const core::ModuleGeometry<double>& truth) {
   return HomeLengths(nominal) - HomeLengths(truth);
@@ -153,8 +154,7 @@ TEST(ModuleCalibration, DrumScalesAreRecoveredUpToTheScaleGauge) {
     return PlatformDistance{
         a, b, (truth.platform.col(a) - truth.platform.col(b)).norm(), 1e-3};
   };
-  options.platform_distances = {distance(0, 1), distance(1, 3),
-                                distance(3, 0)};
+  options.platform_distances = {distance(0, 1), distance(1, 3), distance(3, 0)};
   const ModuleCalibrationResult r =
       CalibrateModule(nominal, home, rows, false, options);
   EXPECT_LT(r.rms_residual_mm, 1e-9);

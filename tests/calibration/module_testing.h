@@ -56,7 +56,8 @@ inline Mat3<double> RandomPose(const ModuleGeometry<double>& g,
       q(k) = u(*rng);
     }
     const Mat3<double> r = core::ModuleRotation(g, q);
-    if (core::IsTensionClosed(core::Structure(g, core::ComputeCables(g, r)))) return r;
+    if (core::IsTensionClosed(core::Structure(g, core::ComputeCables(g, r))))
+      return r;
   }
 }
 
@@ -75,8 +76,8 @@ struct Data {
   std::vector<CableVector<double>> rows;
 };
 
-inline Data Simulate(const ModuleGeometry<double>& nominal, double d,
-                     int poses, unsigned seed) {
+inline Data Simulate(const ModuleGeometry<double>& nominal, double d, int poses,
+                     unsigned seed) {
   std::mt19937 rng(seed);
   Data data;
   data.truth = Perturbed(nominal, d, &rng);

@@ -74,8 +74,8 @@ struct RevoluteCableLength {
     core::JointVector<T> q(1);
     q(0) = alpha[0];
     const core::Mat3<T> R = core::ModuleRotation(g, q);
-    residual[0] = offset[0] + scale[0] * AttachmentDistance(b, p, R) -
-                  T(measured_mm);
+    residual[0] =
+        offset[0] + scale[0] * AttachmentDistance(b, p, R) - T(measured_mm);
     return true;
   }
 };

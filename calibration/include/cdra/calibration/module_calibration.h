@@ -51,9 +51,9 @@ struct ModuleCalibrationOptions {
 };
 
 struct ModuleCalibrationResult {
-  core::ModuleGeometry<double> geometry;  // calibrated points, per cable
-  Eigen::VectorXd length_offsets;         // c_i, mm
-  Eigen::VectorXd drum_scales;            // g_i (1 unless estimated)
+  core::ModuleGeometry<double> geometry;      // calibrated points, per cable
+  Eigen::VectorXd length_offsets;             // c_i, mm
+  Eigen::VectorXd drum_scales;                // g_i (1 unless estimated)
   std::vector<core::Mat3<double>> rotations;  // one per measured row
   // The estimated parameters, in order: base points (x, y, z; the elbow's
   // x, z), platform blocks, offsets, drum scales; their one-sigma values
@@ -193,7 +193,8 @@ inline void ModuleCalibration::InitialPoses() {
     if (fk.status != core::FkStatus::kOk) continue;
     const core::Mat3<double>& r = fk.rotation;
     if (spherical_) {
-      ceres::RotationMatrixToQuaternion(r.data(), pose_[k].data());  // col-major
+      ceres::RotationMatrixToQuaternion(r.data(),
+                                        pose_[k].data());  // col-major
     } else {
       pose_[k](0) = std::atan2(r(0, 2), r(0, 0));  // Ry(alpha) (3.11)
     }
@@ -210,8 +211,8 @@ inline void ModuleCalibration::RestartPoses() {
   for (size_t k = 1; k < rows_.size(); ++k) {
     core::CableVector<double> d(m);
     for (int i = 0; i < m; ++i) d(i) = (rows_[k](i) - offset_[i]) / scale_[i];
-    const core::ModuleFkResult<double> fk =
-        core::SolveModuleFk(g, d, core::Mat3<double>(core::Mat3<double>::Identity()));
+    const core::ModuleFkResult<double> fk = core::SolveModuleFk(
+        g, d, core::Mat3<double>(core::Mat3<double>::Identity()));
     if (fk.status != core::FkStatus::kOk) continue;
     if (spherical_) {
       ceres::RotationMatrixToQuaternion(fk.rotation.data(), pose_[k].data());
@@ -232,12 +233,12 @@ inline void ModuleCalibration::Build(ceres::Problem* problem) {
       }
       ceres::CostFunction* cost;
       if (spherical_) {
-        cost = new ceres::AutoDiffCostFunction<SphericalCableLength, 1, 4, 3,
-                                               3, 1, 1>(
+        cost = new ceres::AutoDiffCostFunction<SphericalCableLength, 1, 4, 3, 3,
+                                               1, 1>(
             new SphericalCableLength{rows_[k](i)});
       } else {
-        cost = new ceres::AutoDiffCostFunction<RevoluteCableLength, 1, 1, 3,
-                                               3, 1, 1>(
+        cost = new ceres::AutoDiffCostFunction<RevoluteCableLength, 1, 1, 3, 3,
+                                               1, 1>(
             new RevoluteCableLength{rows_[k](i)});
       }
       data_.push_back(problem->AddResidualBlock(
@@ -272,8 +273,8 @@ inline void ModuleCalibration::Build(ceres::Problem* problem) {
       gauge->nominal.push_back(nominal_.base.col(i));
       blocks.push_back(base_[i].data());
     }
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<SphericalRotationGauge>(
-        gauge);
+    auto* cost =
+        new ceres::DynamicAutoDiffCostFunction<SphericalRotationGauge>(gauge);
     for (int i = 0; i < m; ++i) cost->AddParameterBlock(3);
     cost->SetNumResiduals(3);
     problem->AddResidualBlock(cost, nullptr, blocks);
@@ -286,9 +287,8 @@ inline void ModuleCalibration::Build(ceres::Problem* problem) {
     }
   }
   if (options_.estimate_drum_scale && options_.platform_distances.empty()) {
-    auto* cost =
-        new ceres::DynamicAutoDiffCostFunction<DrumScaleGauge>(
-            new DrumScaleGauge{m});
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<DrumScaleGauge>(
+        new DrumScaleGauge{m});
     std::vector<double*> blocks;
     for (int i = 0; i < m; ++i) {
       cost->AddParameterBlock(1);
@@ -310,9 +310,9 @@ inline double ModuleCalibration::RmsResidual() const {
   const int m = nominal_.cables();
   double sum = 0.0;
   for (size_t k = 0; k < rows_.size(); ++k) {
-    const core::Mat3<double> r =
-        spherical_ ? QuaternionRotation(pose_[k].data())
-                   : core::Ry<double>(pose_[k](0));
+    const core::Mat3<double> r = spherical_
+                                     ? QuaternionRotation(pose_[k].data())
+                                     : core::Ry<double>(pose_[k](0));
     for (int i = 0; i < m; ++i) {
       const double e =
           offset_[i] +
@@ -450,16 +450,16 @@ inline ModuleCalibrationResult ModuleCalibration::Collect(
       pairs.emplace_back(global[a], global[b]);
     }
   }
-  out.covariance = Eigen::MatrixXd::Constant(
-      p, p, std::numeric_limits<double>::quiet_NaN());
-  out.sigma = Eigen::VectorXd::Constant(
-      p, std::numeric_limits<double>::quiet_NaN());
+  out.covariance =
+      Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
+  out.sigma =
+      Eigen::VectorXd::Constant(p, std::numeric_limits<double>::quiet_NaN());
   const int n_data = static_cast<int>(rows_.size()) * m;
   const int dof = n_data - out.identifiability.full_rank;
   if (covariance.Compute(pairs, problem)) {
     std::vector<const double*> blocks(global.begin(), global.end());
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(
-        p, p);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(p,
+                                                                             p);
     covariance.GetCovarianceMatrixInTangentSpace(blocks, c.data());
     out.covariance = c;
     if (dof > 0) {

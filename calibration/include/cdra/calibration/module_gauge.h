@@ -128,9 +128,8 @@ inline core::ModuleGeometry<double> InGauge(
   Eigen::JacobiSVD<core::Mat3<double>> svd(
       h, Eigen::ComputeFullU | Eigen::ComputeFullV);
   core::Mat3<double> d = core::Mat3<double>::Identity();
-  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0
-                ? -1.0
-                : 1.0;
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0
+                                                                          : 1.0;
   const core::Mat3<double> q = svd.matrixU() * d * svd.matrixV().transpose();
   out.base = q * g.base;
   out.platform = q * g.platform;
