@@ -46,7 +46,8 @@ nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/position_cables.cc
   src/gravity.cc
   src/lie.cc
-  src/pose.cc)
+  src/pose.cc
+  src/arm_calibration.cc)
 target_include_directories(_core PRIVATE ${CDRA_CORE_INCLUDE} ${CDRA_CALIBRATION_INCLUDE}
                                          ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_core PRIVATE Eigen3::Eigen Ceres::ceres)

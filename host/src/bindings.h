@@ -20,6 +20,7 @@ void BindPose(nanobind::module_& m);
 void BindTensionDistribution(nanobind::module_& m);
 void BindPositionCables(nanobind::module_& m);
 void BindGravity(nanobind::module_& m);
+void BindArmCalibration(nanobind::module_& m);
 
 }  // namespace cdra::host
 

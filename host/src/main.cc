@@ -22,4 +22,5 @@ NB_MODULE(_core, m) {
   cdra::host::BindTensionDistribution(m);
   cdra::host::BindPositionCables(m);
   cdra::host::BindGravity(m);
+  cdra::host::BindArmCalibration(m);
 }
