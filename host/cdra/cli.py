@@ -504,6 +504,8 @@ FK_WARN_RESIDUAL_MM = 0.5
 VALUE_OPTIONS = frozenset(
     {
         "--arm",
+        "--arm-poses",
+        "--verify",
         "--pose",
         "--theta-os2",
         "--lengths",

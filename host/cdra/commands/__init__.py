@@ -1,6 +1,7 @@
 """The bus commands of `cdra` (docs/bus.md), one module per group: scan (scan, status), drive
 (enable, disable, reset, quickstop), nmt, params, move, move_arm (move-arm), home, monitor, sim and
-payload; common holds what they share.
+payload; common holds what they share. Also calibrate (calibrate solve), which reads files, not the
+bus, through the same register/run pattern.
 
 `register(subparsers)` adds them to the `cdra` parser; each sets `bus_handler`, which
 `run(args, stdout)` calls. Exit codes: 0 success; 2 bad input, no bus, no such node, or
@@ -16,7 +17,7 @@ import sys
 from typing import Any, TextIO
 
 from cdra.bus import BusError, RuntimeFault
-from cdra.commands import drive, home, monitor, move, move_arm, nmt, params, payload, scan, sim
+from cdra.commands import calibrate, drive, home, monitor, move, move_arm, nmt, params, payload, scan, sim
 from cdra.commands.common import one_line
 
 BUS_COMMANDS = (
@@ -34,8 +35,9 @@ BUS_COMMANDS = (
     "monitor",
     "sim",
     "payload",
+    "calibrate",  # offline: no bus
 )
-GROUPS = (scan, drive, nmt, params, move, move_arm, home, monitor, sim, payload)  # in the order of BUS_COMMANDS
+GROUPS = (scan, drive, nmt, params, move, move_arm, home, monitor, sim, payload, calibrate)  # BUS_COMMANDS' order
 
 
 class BusInputError(ValueError):
