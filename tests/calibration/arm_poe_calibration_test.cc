@@ -240,3 +240,48 @@ TEST(ArmPoeCalibration, CovarianceMatchesMonteCarloSpread) {
 
 }  // namespace
 }  // namespace cdra::calibration
+
+namespace cdra::calibration {
+namespace {
+
+// The worst spread/sigma over the free parameters in `trials` noisy
+// calibrations with the residual referred to `point`.
+double WorstSpreadRatio(ResidualPoint point, int trials) {
+  const std::vector<ArmPose> truth = Poses(Table61Preset(), 20, 18);
+  ArmPoeOptions options;
+  options.point = point;
+  const ArmPoeResult fit = ArmPoeCalibrate(Nominal(), truth, {}, options);
+  ArmPoeOptions fast = options;
+  fast.compute_covariance = false;
+  std::mt19937 rng(19);
+  Vector24 sum2 = Vector24::Zero();
+  for (int t = 0; t < trials; ++t) {
+    const ArmPoeResult r = ArmPoeCalibrate(
+        Nominal(), testing::AddNoise(truth, 0.08, 0.0008, &rng), {}, fast);
+    const Vector24 d = r.errors - fit.errors;
+    sum2 += d.cwiseProduct(d);
+  }
+  double worst = 1.0;
+  for (int k = 0; k < 24; ++k) {
+    if (fit.sigma(k) == 0.0) continue;  // held
+    const double ratio = std::sqrt(sum2(k) / trials) / fit.sigma(k);
+    if (std::abs(std::log(ratio)) > std::abs(std::log(worst))) worst = ratio;
+  }
+  return worst;
+}
+
+TEST(ArmPoeCalibration, BaseOriginResidualMisweightsRotationNoise) {
+  // (6.48) referred to {O}'s origin: v carries the rotation noise times the
+  // tool point's lever arm, which the diagonal weights ignore, so the
+  // covariance is wrong by several times; referred to the tool point it is
+  // right.
+  const double tool_point = WorstSpreadRatio(ResidualPoint::kToolPoint, 100);
+  const double base_origin = WorstSpreadRatio(ResidualPoint::kBaseOrigin, 100);
+  std::printf("worst spread/sigma: tool point %.2f, base origin %.2f\n",
+              tool_point, base_origin);
+  EXPECT_NEAR(tool_point, 1.0, 0.25);
+  EXPECT_GT(base_origin, 2.0);
+}
+
+}  // namespace
+}  // namespace cdra::calibration
