@@ -184,3 +184,11 @@ def test_cli_missing_file_and_options(tmp_path: Path) -> None:
     assert r.returncode == 2 and "--arm-poses" in r.stderr and r.stderr.count("\n") == 1
     r = run_cli("calibrate", "solve", "--arm-poses", "x.csv", "--position-sigma", "-1")
     assert r.returncode == 2 and r.stderr.count("\n") == 1
+
+
+def test_thesis_iteration_is_bound(arm: cdra.Arm) -> None:
+    poses = arm_poses(_rows(arm, TABLE_6_1_PRESET, 5, seed=9))
+    r = _core.arm_poe_thesis_calibrate(arm.geometry, poses.joints, list(poses.poses))
+    assert r.rank == 22 and r.converged
+    assert r.history[0][0] > 10.0 and r.history[-1][0] < 1e-8  # dp (6.61), mm
+    assert np.allclose(np.asarray(r.errors)[:6], TABLE_6_1_PRESET[0], atol=1e-8)
