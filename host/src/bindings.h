@@ -21,6 +21,7 @@ void BindTensionDistribution(nanobind::module_& m);
 void BindPositionCables(nanobind::module_& m);
 void BindGravity(nanobind::module_& m);
 void BindModuleCalibration(nanobind::module_& m);
+void BindArmCalibration(nanobind::module_& m);
 
 }  // namespace cdra::host
 

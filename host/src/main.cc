@@ -23,4 +23,5 @@ NB_MODULE(_core, m) {
   cdra::host::BindPositionCables(m);
   cdra::host::BindGravity(m);
   cdra::host::BindModuleCalibration(m);
+  cdra::host::BindArmCalibration(m);
 }
