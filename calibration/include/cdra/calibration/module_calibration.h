@@ -116,13 +116,16 @@ class ModuleCalibration {
     }
     offset_.assign(m, 0.0);
     scale_.assign(m, 1.0);
-    InitialPoses();
+    // Each pose starts at the forward kinematics of the nominal geometry on
+    // its lengths (§3.2.1, §3.3.1); the home at R = I.
+    pose_.assign(rows_.size(), spherical_ ? Eigen::Vector4d(1, 0, 0, 0)
+                                          : Eigen::Vector4d::Zero());
+    RestartPoses();
   }
 
   ModuleCalibrationResult Solve();
 
  private:
-  void InitialPoses();
   // Every pose from the forward kinematics of the current geometry on its
   // lengths corrected by the current offsets and drum scales.
   void RestartPoses();
@@ -142,11 +145,7 @@ class ModuleCalibration {
   static constexpr int kRestarts = 3;
   // The revolute module's discrete gauge (module_gauge.h, ChooseRadii).
   void ChooseBranches() {
-    core::ModuleGeometry<double> g = nominal_;
-    for (int i = 0; i < g.cables(); ++i) {
-      g.base.col(i) = base_[i];
-      g.platform.col(i) = platform_[block_of_cable_[i]];
-    }
+    core::ModuleGeometry<double> g = Geometry();
     ChooseRadii(nominal_, &g);
     for (int i = 0; i < g.cables(); ++i) {
       base_[i] = g.base.col(i);
@@ -155,6 +154,15 @@ class ModuleCalibration {
   }
   void Build(ceres::Problem* problem);
   double RmsResidual() const;
+  // The geometry of the current parameter blocks, per cable.
+  core::ModuleGeometry<double> Geometry() const {
+    core::ModuleGeometry<double> g = nominal_;
+    for (int i = 0; i < g.cables(); ++i) {
+      g.base.col(i) = base_[i];
+      g.platform.col(i) = platform_[block_of_cable_[i]];
+    }
+    return g;
+  }
   // The estimated global blocks, in result order, with their tangent sizes.
   std::vector<double*> GlobalBlocks();
   std::vector<std::string> GlobalNames() const;
@@ -180,34 +188,9 @@ class ModuleCalibration {
   double initial_rms_ = 0.0;
 };
 
-inline void ModuleCalibration::InitialPoses() {
-  // Each pose starts at the forward kinematics of the nominal geometry on
-  // its lengths (§3.2.1, §3.3.1); the home at R = I.
-  pose_.assign(rows_.size(), Eigen::Vector4d(1, 0, 0, 0));
-  if (!spherical_) {
-    for (auto& p : pose_) p.setZero();
-  }
-  for (size_t k = 1; k < rows_.size(); ++k) {
-    const core::ModuleFkResult<double> fk = core::SolveModuleFk(
-        nominal_, rows_[k], core::Mat3<double>(core::Mat3<double>::Identity()));
-    if (fk.status != core::FkStatus::kOk) continue;
-    const core::Mat3<double>& r = fk.rotation;
-    if (spherical_) {
-      ceres::RotationMatrixToQuaternion(r.data(),
-                                        pose_[k].data());  // col-major
-    } else {
-      pose_[k](0) = std::atan2(r(0, 2), r(0, 0));  // Ry(alpha) (3.11)
-    }
-  }
-}
-
 inline void ModuleCalibration::RestartPoses() {
-  core::ModuleGeometry<double> g = nominal_;
+  const core::ModuleGeometry<double> g = Geometry();
   const int m = g.cables();
-  for (int i = 0; i < m; ++i) {
-    g.base.col(i) = base_[i];
-    g.platform.col(i) = platform_[block_of_cable_[i]];
-  }
   for (size_t k = 1; k < rows_.size(); ++k) {
     core::CableVector<double> d(m);
     for (int i = 0; i < m; ++i) d(i) = (rows_[k](i) - offset_[i]) / scale_[i];
@@ -307,19 +290,21 @@ inline void ModuleCalibration::Build(ceres::Problem* problem) {
 }
 
 inline double ModuleCalibration::RmsResidual() const {
+  // The cost functors themselves, in double: one model (1).
   const int m = nominal_.cables();
   double sum = 0.0;
   for (size_t k = 0; k < rows_.size(); ++k) {
-    const core::Mat3<double> r = spherical_
-                                     ? QuaternionRotation(pose_[k].data())
-                                     : core::Ry<double>(pose_[k](0));
     for (int i = 0; i < m; ++i) {
-      const double e =
-          offset_[i] +
-          scale_[i] * AttachmentDistance(base_[i].data(),
-                                         platform_[block_of_cable_[i]].data(),
-                                         r) -
-          rows_[k](i);
+      const double* b = base_[i].data();
+      const double* p = platform_[block_of_cable_[i]].data();
+      double e = 0.0;
+      if (spherical_) {
+        SphericalCableLength{rows_[k](i)}(pose_[k].data(), b, p, &offset_[i],
+                                          &scale_[i], &e);
+      } else {
+        RevoluteCableLength{rows_[k](i)}(pose_[k].data(), b, p, &offset_[i],
+                                         &scale_[i], &e);
+      }
       sum += e * e;
     }
   }
@@ -404,11 +389,7 @@ inline ModuleCalibrationResult ModuleCalibration::Collect(
     const ceres::Solver::Summary& summary, ceres::Problem* problem) {
   const int m = nominal_.cables();
   ModuleCalibrationResult out;
-  out.geometry = nominal_;
-  for (int i = 0; i < m; ++i) {
-    out.geometry.base.col(i) = base_[i];
-    out.geometry.platform.col(i) = platform_[block_of_cable_[i]];
-  }
+  out.geometry = Geometry();
   out.length_offsets = Eigen::Map<const Eigen::VectorXd>(offset_.data(), m);
   out.drum_scales = Eigen::Map<const Eigen::VectorXd>(scale_.data(), m);
   for (size_t k = first_is_home_ ? 0 : 1; k < rows_.size(); ++k) {
