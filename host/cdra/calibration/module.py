@@ -140,14 +140,20 @@ class ModuleCalibrationReport:
         }
 
 
-def _platform_pairs(module: Module) -> list[tuple[int, int]]:
-    """The pairs of cables whose platform points p12, p23, p31 (thesis §6.3.2) join: the physical
-    platform points in order of first use, each named by its first cable."""
+def _platform_points(module: Module) -> list[int]:
+    """The physical platform points in order of first use, each named by its first cable: cables
+    whose platform points coincide are clamped to one (module_calibration.h, PlatformBlocks)."""
     firsts: list[int] = []
     platform = np.asarray(module.geometry.platform).T
     for i, p in enumerate(platform):
         if all(np.linalg.norm(p - platform[j]) > 1e-6 for j in firsts):
             firsts.append(i)
+    return firsts
+
+
+def _platform_pairs(module: Module) -> list[tuple[int, int]]:
+    """The pairs of cables whose platform points p12, p23, p31 (thesis §6.3.2) join."""
+    firsts = _platform_points(module)
     n = len(firsts)
     return [(firsts[k], firsts[(k + 1) % n]) for k in range(n if n > 2 else 1)]
 
@@ -203,7 +209,7 @@ def _poses_needed(module: Module) -> int:
     planar elbow) and one offset per cable, less the gauge (docs/calibration.md)."""
     m, n = module.cables, module.dof
     per_point = 3 if module.joint == "spherical" else 2
-    blocks = len({tuple(np.round(p, 6)) for p in np.asarray(module.geometry.platform).T})
+    blocks = len(_platform_points(module))
     gauge = 3 if module.joint == "spherical" else m
     unknowns = per_point * (m + blocks) + m - gauge - m  # the home's m lengths pay for m of them
     return max(1, math.ceil(unknowns / (m - n)))
